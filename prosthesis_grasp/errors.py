@@ -1,0 +1,65 @@
+"""The library's one exception hierarchy.
+
+Every error the library raises on purpose derives from :class:`ProsthesisGraspError`. A message
+says what was wrong, the value given and what is accepted (names that exist, ranges), so that a
+user can fix the call from the message alone.
+
+Children also derive from the matching built-in (``ValueError``, ``KeyError``, ``OSError``) so that
+code written against the standard library keeps working.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ConfigError",
+    "DataFormatError",
+    "HardwareError",
+    "MeshError",
+    "ModelError",
+    "ProsthesisGraspError",
+    "ProtocolError",
+    "SafetyError",
+    "UnknownNameError",
+]
+
+
+class ProsthesisGraspError(Exception):
+    """Base class of every error raised on purpose by ``prosthesis_grasp``."""
+
+
+class ConfigError(ProsthesisGraspError, ValueError):
+    """An argument or configuration value is out of range, of the wrong shape, or not finite."""
+
+
+class UnknownNameError(ProsthesisGraspError, KeyError):
+    """A name (preset, motor, object, camera, env id, ...) does not exist; the message lists those
+    that do."""
+
+    def __str__(self) -> str:
+        # KeyError quotes its argument; a sentence reads better unquoted.
+        return str(self.args[0]) if self.args else ""
+
+
+class ModelError(ProsthesisGraspError):
+    """A hand, object or scene model cannot be built or compiled."""
+
+
+class MeshError(ProsthesisGraspError, ValueError):
+    """A mesh file cannot be read, repaired or used (names the file and the problem)."""
+
+
+class DataFormatError(ProsthesisGraspError, ValueError):
+    """A recorded file (trajectory, EMG, point cloud) is malformed; names the file and the fault."""
+
+
+class HardwareError(ProsthesisGraspError, OSError):
+    """A device or transport failed (port closed, timeout, no reply)."""
+
+
+class ProtocolError(ProsthesisGraspError, ValueError):
+    """A frame or line on a hardware protocol is malformed (wrong length, unknown id, out of
+    range)."""
+
+
+class SafetyError(ProsthesisGraspError):
+    """A safety limit was hit and the requested action was refused."""

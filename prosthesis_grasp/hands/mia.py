@@ -56,6 +56,8 @@ INDEX_MAX_SPEED = _SPEED_GAIN * _MAX_SPEED_UNITS / _REDUCTION_INDEX  # 4.60 rad/
 MRL_UNITS_PER_RAD = _REDUCTION_MRL / 7.0074
 THUMB_UNITS_PER_RAD = _REDUCTION_THUMB / 11.3895
 INDEX_UNITS_PER_RAD = _REDUCTION_MRL / 7.0074
+#: Largest position command: [-255, 255] for the index, [0, 255] for the others [DRV].
+_FULL_UNITS = 255.0
 
 #: Thumb opposition law [DRV]: thumb_opp = gain * q_index + offset, clamped to the joint range
 #: shrunk by a margin at both ends.
@@ -498,11 +500,29 @@ def mia_right() -> HandSpec:
         name="mia_right",
         side="right",
         links=tuple(links),
+        # Motor ranges: the driver's 255 position units through the transmissions [DRV]
+        # (thumb 1.1345, MRL and index 1.3960 rad), inside the joints' ranges [URDF].
         motors=(
-            MotorSpec("thumb", (0.0, 1.134500027), THUMB_MAX_SPEED, THUMB_UNITS_PER_RAD, "thumb"),
-            MotorSpec("mrl", (0.0, 1.396260023), MRL_MAX_SPEED, MRL_UNITS_PER_RAD, "mrl"),
             MotorSpec(
-                "index", (-1.399999976, 1.399999976), INDEX_MAX_SPEED, INDEX_UNITS_PER_RAD, "index"
+                "thumb",
+                (0.0, _FULL_UNITS / THUMB_UNITS_PER_RAD),
+                THUMB_MAX_SPEED,
+                THUMB_UNITS_PER_RAD,
+                "thumb",
+            ),
+            MotorSpec(
+                "mrl",
+                (0.0, _FULL_UNITS / MRL_UNITS_PER_RAD),
+                MRL_MAX_SPEED,
+                MRL_UNITS_PER_RAD,
+                "mrl",
+            ),
+            MotorSpec(
+                "index",
+                (-_FULL_UNITS / INDEX_UNITS_PER_RAD, _FULL_UNITS / INDEX_UNITS_PER_RAD),
+                INDEX_MAX_SPEED,
+                INDEX_UNITS_PER_RAD,
+                "index",
             ),
         ),
         couplings=(

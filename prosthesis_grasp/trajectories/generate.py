@@ -1,0 +1,382 @@
+"""The top-level sampler: dome start, mesh goal, Bezier path, slerp, timing, lift, retreat."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation, Slerp
+
+from prosthesis_grasp._checks import as_array
+from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.trajectories.bezier import (
+    arc_length_table,
+    bezier,
+    bezier_derivative,
+    random_control_points,
+)
+from prosthesis_grasp.trajectories.config import TrajectoryConfig
+from prosthesis_grasp.trajectories.fov import CameraView, in_field_of_view
+from prosthesis_grasp.trajectories.poses import (
+    InfeasibleTrajectoryError,
+    goal_from_mesh,
+    look_at_rotation,
+    object_center,
+    sample_start_positions,
+)
+from prosthesis_grasp.trajectories.timing import PEAK_SPEED_FACTOR, phase, phase_rate
+from prosthesis_grasp.trajectories.trajectory import Trajectory, root_from_tool
+from prosthesis_grasp.transforms import Pose, matrix_to_quat, quat_from_scipy, quat_to_scipy
+
+__all__ = ["as_generator", "plan_trajectory", "sample_trajectories", "sample_trajectory"]
+
+#: Samples of the arc-length table used to reparameterise the Bezier curve by distance.
+_ARC_SAMPLES = 513
+
+
+def as_generator(rng: np.random.Generator | int | None) -> np.random.Generator:
+    """Return ``rng`` itself, or a new PCG64 generator seeded with the given integer.
+
+    Raises:
+        ConfigError: ``rng`` is None or of another type (every draw needs an explicit seed).
+    """
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, int | np.integer) and not isinstance(rng, bool):
+        return np.random.default_rng(int(rng))
+    raise ConfigError(f"rng must be a numpy.random.Generator or an integer seed; got {rng!r}")
+
+
+def _segment_steps(duration: float, rate: float) -> int:
+    # Segment durations are rounded to whole control periods (at least one).
+    return max(1, round(duration * rate))
+
+
+def _approach(
+    controls: NDArray[np.float64],
+    q0: NDArray[np.float64],
+    q1: NDArray[np.float64],
+    profile: str,
+    duration: float,
+    t: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], ...]:
+    """Tool positions, quaternions, velocities and angular velocities along the approach."""
+    u_table, s_table = arc_length_table(controls, _ARC_SAMPLES)
+    length = float(s_table[-1])
+    tau = t / duration
+    s = phase(profile, tau)
+    s_dot = phase_rate(profile, tau) / duration  # 1/s
+    u = np.interp(s * length, s_table, u_table)
+    positions = bezier(controls, u)
+    tangent = bezier_derivative(controls, u)
+    norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+    direction = np.divide(tangent, norm, out=np.zeros_like(tangent), where=norm > 1e-12)
+    velocities = direction * (length * s_dot)[:, None]
+    key_rotations = quat_to_scipy(np.stack([q0, q1]))
+    rotations: Rotation = Slerp([0.0, 1.0], key_rotations)(s)
+    quats = quat_from_scipy(rotations).reshape(-1, 4)
+    # Exact keys at the ends (slerp reproduces them to rounding only).
+    quats[s == 0.0] = q0
+    quats[s == 1.0] = q1
+    rotvec = (key_rotations[1] * key_rotations[0].inv()).as_rotvec()  # world axis * angle
+    omegas = s_dot[:, None] * rotvec[None, :]
+    return positions, quats, velocities, omegas
+
+
+def _straight(
+    p0: NDArray[np.float64], delta: NDArray[np.float64], duration: float, t: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Minimum-jerk straight segment from ``p0`` by ``delta`` (m): positions and velocities."""
+    tau = t / duration
+    s = phase("minimum_jerk", tau)
+    s_dot = phase_rate("minimum_jerk", tau) / duration
+    return p0 + s[:, None] * delta, s_dot[:, None] * delta
+
+
+def _retreat_direction(start: NDArray[np.float64], goal: Pose) -> NDArray[np.float64]:
+    """Horizontal unit vector from the goal back towards the start (world)."""
+    candidates = [start - goal.pos, -goal.rotation[:, 2], goal.rotation[:, 0]]
+    for v in candidates:
+        h = np.array([v[0], v[1], 0.0])
+        n = float(np.linalg.norm(h))
+        if n > 1e-9:
+            return h / n
+    return np.array([1.0, 0.0, 0.0])
+
+
+def plan_trajectory(
+    start: Pose,
+    goal: Pose,
+    config: TrajectoryConfig,
+    rng: np.random.Generator | int,
+    *,
+    tool_frame: Pose | None = None,
+    duration: float | None = None,
+    table_height: float = 0.0,
+) -> Trajectory:
+    """Build a trajectory between given tool (palm) poses: Bezier path, slerp, timing, lift.
+
+    The random control points (count and spread from ``config``) and, unless given, the duration
+    come from ``rng``. The duration is drawn uniformly from ``config.duration_range`` limited so
+    that the peak palm speed lies in ``config.peak_speed_range``; segment durations are rounded
+    to whole control periods. Positions follow the Bezier curve reparameterised by arc length
+    with the timing profile; orientations slerp from start to goal with the same path fraction.
+
+    Args:
+        start: tool pose (world) at ``t = 0``.
+        goal: tool pose (world) at the end of the approach (event ``"goal"``).
+        config: sampler parameters.
+        rng: generator (or integer seed) every draw comes from.
+        tool_frame: the tool (palm grasp) frame in the hand-root frame; default identity.
+        duration: approach duration (s) instead of a random one (still rounded to a period).
+        table_height: table top z (m, world), for the path clearance check.
+
+    Returns:
+        The hand-root trajectory (the tool frame passes through ``start`` and ``goal``).
+
+    Raises:
+        InfeasibleTrajectoryError: no duration meets the speed limits, or no path stays above
+            the table, within ``config.max_attempts`` draws.
+    """
+    gen = as_generator(rng)
+    frame = Pose() if tool_frame is None else tool_frame
+    for _ in range(config.max_attempts):
+        result = _try_plan(start, goal, config, gen, frame, duration, table_height)
+        if isinstance(result, Trajectory):
+            return result
+    raise InfeasibleTrajectoryError(
+        f"no trajectory met the constraints within {config.max_attempts} attempts: {result}"
+    )
+
+
+def _try_plan(
+    start: Pose,
+    goal: Pose,
+    config: TrajectoryConfig,
+    rng: np.random.Generator,
+    tool_frame: Pose,
+    duration: float | None,
+    table_height: float,
+) -> Trajectory | str:
+    """One attempt; returns the trajectory or the reason it was rejected."""
+    rate = config.control_rate
+    n_mid = int(rng.integers(config.n_control_range[0], config.n_control_range[1] + 1))
+    controls = random_control_points(
+        start.pos,
+        goal.pos,
+        n_mid,
+        config.control_spread,
+        rng,
+        approach_axis=goal.rotation[:, 2],
+        approach_length=config.approach_length,
+    )
+    _, s_table = arc_length_table(controls, _ARC_SAMPLES)
+    length = float(s_table[-1])
+    if length < 1e-6:
+        raise ConfigError(f"start and goal positions must differ; got a path of {length!r} m")
+    floor = table_height + min(config.path_clearance, float(goal.pos[2]) - table_height)
+    if np.min(bezier(controls, np.linspace(0.0, 1.0, 129))[:, 2]) < floor - 1e-9:
+        return f"the path dips below the table clearance {floor:g} m"
+    factor = PEAK_SPEED_FACTOR[config.profile]
+    if duration is None:
+        lo = max(config.duration_range[0], factor * length / config.peak_speed_range[1])
+        hi = min(config.duration_range[1], factor * length / config.peak_speed_range[0])
+        k_lo, k_hi = int(np.ceil(lo * rate - 1e-9)), int(np.floor(hi * rate + 1e-9))
+        if k_lo > k_hi or k_hi < 1:
+            return (
+                f"a path of {length:.3f} m has no duration in {config.duration_range} s with a "
+                f"peak speed in {config.peak_speed_range} m/s"
+            )
+        steps = int(rng.integers(max(k_lo, 1), k_hi + 1))
+    else:
+        steps = _segment_steps(float(duration), rate)
+    t_goal_steps = steps
+    t_lift_start = t_goal_steps + (round(config.dwell_duration * rate))
+    lift_steps = _segment_steps(config.lift_duration, rate) if config.lift_height > 0 else 0
+    t_lift_end = t_lift_start + lift_steps
+    retreat_steps = (
+        _segment_steps(config.retreat_duration, rate) if config.retreat_distance > 0 else 0
+    )
+    n_total = t_lift_end + retreat_steps + 1
+    index = np.arange(n_total)
+    times = index / rate
+    approach_time = steps / rate
+
+    positions = np.empty((n_total, 3))
+    quats = np.empty((n_total, 4))
+    velocities = np.zeros((n_total, 3))
+    omegas = np.zeros((n_total, 3))
+    a = index <= t_goal_steps
+    positions[a], quats[a], velocities[a], omegas[a] = _approach(
+        controls, start.quat, goal.quat, config.profile, approach_time, times[a]
+    )
+    rest = ~a
+    quats[rest] = goal.quat
+    positions[rest] = goal.pos
+    lift = np.array([0.0, 0.0, config.lift_height])
+    if lift_steps:
+        m = (index > t_lift_start) & (index <= t_lift_end)
+        positions[m], velocities[m] = _straight(
+            goal.pos, lift, lift_steps / rate, times[m] - t_lift_start / rate
+        )
+    if retreat_steps:
+        m = index > t_lift_end
+        delta = config.retreat_distance * _retreat_direction(start.pos, goal)
+        positions[m], velocities[m] = _straight(
+            goal.pos + lift, delta, retreat_steps / rate, times[m] - t_lift_end / rate
+        )
+    elif lift_steps:
+        positions[index > t_lift_end] = goal.pos + lift
+
+    root_p, root_q = root_from_tool(positions, quats, tool_frame)
+    # Velocity of the root origin: v_root = v_tool + omega x (p_root - p_tool).
+    root_v = velocities + np.cross(omegas, root_p - positions)
+    events = {
+        "goal": t_goal_steps / rate,
+        "lift_start": t_lift_start / rate,
+        "lift_end": t_lift_end / rate,
+        "end": (n_total - 1) / rate,
+    }
+    metadata: dict[str, Any] = {
+        "control_points": controls.tolist(),
+        "path_length": length,
+        "approach_duration": approach_time,
+        "peak_speed": factor * length / approach_time,
+        "profile": config.profile,
+        "control_rate": rate,
+        "start_tool_pose": start.pos.tolist() + start.quat.tolist(),
+        "goal_tool_pose": goal.pos.tolist() + goal.quat.tolist(),
+    }
+    return Trajectory(
+        times=times,
+        positions=root_p,
+        quaternions=root_q,
+        velocities=root_v,
+        angular_velocities=omegas,
+        tool_frame=tool_frame,
+        events=events,
+        metadata=metadata,
+    )
+
+
+def sample_trajectory(
+    mesh: trimesh.Trimesh,
+    config: TrajectoryConfig | None = None,
+    rng: np.random.Generator | int | None = None,
+    *,
+    tool_frame: Pose | None = None,
+    table_height: float = 0.0,
+    camera: CameraView | None = None,
+) -> Trajectory:
+    """Sample one human-like approach to ``mesh`` (seed 004 5.1).
+
+    The palm (tool) frame starts on the dome around the object centre (5.1.3) oriented by
+    Eq. 5.2, ends ``config.surface_offset`` off the mesh surface along its normal with the
+    orientation of Eq. 5.4 (5.1.4), follows a random Bezier curve (Eq. 5.1) with slerped
+    orientation and the configured timing, rests, lifts and optionally retreats. With a
+    ``camera``, every approach sample is checked to keep the object centre in view and
+    ``config.fov_policy`` says what a failure does.
+
+    Args:
+        mesh: the object in world coordinates (m).
+        config: sampler parameters; default :class:`TrajectoryConfig()`.
+        rng: a ``numpy.random.Generator`` or an integer seed (required).
+        tool_frame: the palm's grasp frame in the hand-root frame (the hand spec's
+            ``grasp_frame``): +z approaches, +x is the axis Eq. 5.2 points down. Default
+            identity (the root itself).
+        table_height: table top z (m, world).
+        camera: the wrist camera (pose in the root frame, field of view) for the view check.
+
+    Returns:
+        The hand-root :class:`Trajectory`; ``metadata`` records the object centre, surface
+        point and normal, whether the ray hit, the attempts used and the view check.
+
+    Raises:
+        InfeasibleTrajectoryError: nothing met the constraints within ``config.max_attempts``
+            attempts, or the view check failed with ``fov_policy="raise"``.
+    """
+    cfg = TrajectoryConfig() if config is None else config
+    if not isinstance(cfg, TrajectoryConfig):
+        raise ConfigError(f"config must be a TrajectoryConfig; got {cfg!r}")
+    gen = as_generator(rng)
+    frame = Pose() if tool_frame is None else tool_frame
+    center = object_center(mesh)
+    table = float(as_array("table height", table_height, ()))
+    reason = ""
+    for attempt in range(1, cfg.max_attempts + 1):
+        p0 = sample_start_positions(center, cfg, gen, table_height=table, n=1)[0]
+        r0 = look_at_rotation(p0, center)
+        start = Pose(p0, matrix_to_quat(r0))
+        goal = goal_from_mesh(mesh, p0, r0, offset=cfg.surface_offset, center=center)
+        result = _try_plan(start, goal.pose, cfg, gen, frame, None, table)
+        if isinstance(result, str):
+            reason = result
+            continue
+        meta = dict(result.metadata)
+        meta.update(
+            object_center=center.tolist(),
+            surface_point=goal.surface_point.tolist(),
+            surface_normal=goal.normal.tolist(),
+            ray_hit=goal.hit,
+            table_height=table,
+            attempts=attempt,
+        )
+        if camera is not None:
+            approach = result.times <= result.events["goal"]
+            visible = in_field_of_view(
+                camera,
+                result.positions[approach],
+                result.quaternions[approach],
+                center,
+                margin_deg=cfg.fov_margin,
+            )
+            violations = int(np.count_nonzero(~visible))
+            meta.update(fov_checked=True, fov_violations=violations)
+            if violations and cfg.fov_policy == "resample":
+                reason = f"the object left the camera view at {violations} samples"
+                continue
+            if violations and cfg.fov_policy == "raise":
+                first = float(result.times[approach][~visible][0])
+                raise InfeasibleTrajectoryError(
+                    f"the object centre leaves the camera's field of view at {violations} "
+                    f"approach samples (first at t = {first:g} s); fov_policy is 'raise'"
+                )
+        else:
+            meta["fov_checked"] = False
+        return Trajectory(
+            times=result.times,
+            positions=result.positions,
+            quaternions=result.quaternions,
+            velocities=result.velocities,
+            angular_velocities=result.angular_velocities,
+            tool_frame=frame,
+            events=result.events,
+            metadata=meta,
+        )
+    raise InfeasibleTrajectoryError(
+        f"no trajectory met the constraints within {cfg.max_attempts} attempts; last: {reason}"
+    )
+
+
+def sample_trajectories(
+    mesh: trimesh.Trimesh,
+    n: int,
+    config: TrajectoryConfig | None = None,
+    rng: np.random.Generator | int | None = None,
+    *,
+    tool_frame: Pose | None = None,
+    table_height: float = 0.0,
+    camera: CameraView | None = None,
+) -> list[Trajectory]:
+    """Sample ``n`` trajectories with :func:`sample_trajectory` from one generator."""
+    if int(n) != n or n < 1:
+        raise ConfigError(f"n must be a positive integer; got {n!r}")
+    gen = as_generator(rng)
+    return [
+        sample_trajectory(
+            mesh, config, gen, tool_frame=tool_frame, table_height=table_height, camera=camera
+        )
+        for _ in range(int(n))
+    ]

@@ -1,0 +1,138 @@
+"""The ``prosthesis-grasp objects`` command: list, show, import, render, generate."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+__all__ = ["register"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add the ``objects`` sub-command and its actions to ``subparsers``."""
+    parser = subparsers.add_parser("objects", help="object catalog: list, show, import, render")
+    parser.add_argument(
+        "--catalog", type=Path, default=None, help="catalog folder (default: objects/ of the repo)"
+    )
+    actions = parser.add_subparsers(dest="objects_action", required=True, metavar="ACTION")
+
+    p_list = actions.add_parser("list", help="list the objects, optionally one split")
+    p_list.add_argument(
+        "--split",
+        default=None,
+        help="KIND:PART, e.g. instance:unseen or category:seen",
+    )
+    p_list.set_defaults(handler=_list)
+
+    p_show = actions.add_parser("show", help="print one object's entry")
+    p_show.add_argument("name")
+    p_show.set_defaults(handler=_show)
+
+    p_import = actions.add_parser("import", help="import a mesh file into the catalog (atomic)")
+    p_import.add_argument("path", type=Path)
+    p_import.add_argument("--category", required=True)
+    p_import.add_argument("--name", default=None)
+    p_import.add_argument("--mass", type=float, default=None, help="kg (default: from density)")
+    p_import.add_argument("--density", type=float, default=None, help="kg/m^3 (default 1000)")
+    p_import.add_argument("--scale", type=float, default=1.0, help="file units to m")
+    p_import.add_argument("--max-aperture", type=float, default=None, help="m (default 0.10)")
+    p_import.add_argument("--decomposition", choices=("auto", "always", "never"), default="auto")
+    p_import.add_argument("--cache-dir", type=Path, default=None, help="CoACD cache folder")
+    p_import.set_defaults(handler=_import)
+
+    p_render = actions.add_parser("render", help="render the catalog as an image grid (PNG)")
+    p_render.add_argument("--out", type=Path, required=True)
+    p_render.add_argument("--columns", type=int, default=6)
+    p_render.add_argument("--size", type=int, default=160, help="pixels per object")
+    p_render.add_argument("--names", nargs="*", default=None, help="objects (default: all)")
+    p_render.set_defaults(handler=_render)
+
+    p_gen = actions.add_parser("generate", help="generate a procedural catalog into a folder")
+    p_gen.add_argument("--out", type=Path, required=True)
+    p_gen.add_argument("--seed", type=int, default=0)
+    p_gen.add_argument("--per-category", type=int, default=4)
+    p_gen.set_defaults(handler=_generate)
+
+
+def _catalog(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    from prosthesis_grasp.objects.catalog import Catalog
+
+    return Catalog.load(args.catalog)
+
+
+def _list(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.errors import ConfigError
+
+    catalog = _catalog(args)
+    if args.split is None:
+        specs = list(catalog)
+    else:
+        kind, sep, part = args.split.partition(":")
+        if not sep:
+            raise ConfigError(
+                f"--split must be KIND:PART (e.g. instance:unseen); got {args.split!r}"
+            )
+        specs = catalog.split(kind, part)
+    unseen = set(catalog.splits.instance_unseen)
+    print(f"{'name':<16} {'category':<10} {'mass kg':>8} {'crit mm':>8} {'extents mm':>18}  split")
+    for spec in specs:
+        ext = " x ".join(f"{1000 * e:.0f}" for e in spec.metadata.extents)
+        split = "unseen" if spec.name in unseen else "seen"
+        print(
+            f"{spec.name:<16} {spec.category:<10} {spec.mass:8.3f} "
+            f"{1000 * spec.metadata.critical_dimension:8.1f} {ext:>18}  {split}"
+        )
+    print(f"{len(specs)} objects")
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    catalog = _catalog(args)
+    spec = catalog.get(args.name)
+    print(json.dumps(spec.to_dict(catalog.root), indent=2))
+    return 0
+
+
+def _import(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.objects.mesh_import import DEFAULT_DENSITY, import_mesh
+    from prosthesis_grasp.objects.spec import DEFAULT_MAX_APERTURE
+
+    catalog = _catalog(args)
+    assets = import_mesh(
+        args.path,
+        args.category,
+        name=args.name,
+        mass=args.mass,
+        density=DEFAULT_DENSITY if args.density is None else args.density,
+        scale=args.scale,
+        max_aperture=DEFAULT_MAX_APERTURE if args.max_aperture is None else args.max_aperture,
+        decomposition=args.decomposition,
+        cache_dir=args.cache_dir,
+    )
+    new = catalog.add(assets)
+    spec = new.get(assets.name)
+    print(
+        f"imported {spec.name} ({spec.category}): mass {spec.mass:.3f} kg, "
+        f"{len(spec.load_hulls()) + len(spec.load_spheres())} collision pieces, "
+        f"critical dimension {1000 * spec.metadata.critical_dimension:.1f} mm"
+    )
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.objects.scene import render_grid
+
+    catalog = _catalog(args)
+    specs = list(catalog) if not args.names else [catalog.get(n) for n in args.names]
+    render_grid(specs, args.out, columns=args.columns, size=args.size)
+    print(f"wrote {args.out} ({len(specs)} objects)")
+    return 0
+
+
+def _generate(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.objects.catalog import generate_catalog
+
+    catalog = generate_catalog(args.out, seed=args.seed, per_category=args.per_category)
+    print(f"generated {len(catalog)} objects into {args.out}")
+    return 0

@@ -1,0 +1,194 @@
+"""Tests of ObjectSpec, the shipped catalog, splits, MJCF models, drop test and CLI."""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import yaml
+from dm_control import mjcf
+
+from prosthesis_grasp.errors import ConfigError, DataFormatError, UnknownNameError
+from prosthesis_grasp.objects.catalog import CATALOG_FILE, Catalog, generate_catalog
+from prosthesis_grasp.objects.cli import register
+from prosthesis_grasp.objects.scene import compile_drop_scene, render_grid, simulate_drop
+from prosthesis_grasp.objects.spec import ContactParams
+from prosthesis_grasp.objects.splits import SplitConfig, make_splits
+
+CATALOG = Catalog.load()
+
+
+def _run(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    return int(args.handler(args))
+
+
+def test_shipped_catalog_covers_every_category_and_is_small() -> None:
+    assert len(CATALOG) >= 27
+    assert set(CATALOG.categories) >= {"bottle", "can", "mug", "cup", "bowl", "box", "ball"}
+    size = sum(p.stat().st_size for p in CATALOG.root.rglob("*") if p.is_file())
+    assert size < 5 * 2**20
+
+
+def test_shipped_catalog_is_what_the_generator_makes(tmp_path: Path) -> None:
+    regenerated = generate_catalog(tmp_path / "cat", seed=0, per_category=4)
+    assert regenerated.names == CATALOG.names
+    for spec in CATALOG:
+        other = regenerated.get(spec.name)
+        assert other.mass == spec.mass and other.inertia == spec.inertia
+        assert other.metadata == spec.metadata
+        assert other.visual_mesh.read_bytes() == spec.visual_mesh.read_bytes()
+    assert regenerated.splits == CATALOG.splits
+
+
+def test_catalog_round_trip_keeps_every_field(tmp_path: Path) -> None:
+    spec = CATALOG.get("mug_00")
+    again = type(spec).from_dict(spec.to_dict(CATALOG.root), CATALOG.root)
+    assert again == spec
+    written = yaml.safe_load((CATALOG.root / CATALOG_FILE).read_text())
+    assert written["splits"] == CATALOG.splits.to_dict()
+
+
+def test_splits_are_disjoint_complete_and_deterministic() -> None:
+    s = CATALOG.splits
+    assert not set(s.instance_seen) & set(s.instance_unseen)
+    assert set(s.instance_seen) | set(s.instance_unseen) == set(CATALOG.names)
+    # Instance-level: every category keeps seen instances and holds some out.
+    for category in CATALOG.categories:
+        members = {n for n in CATALOG.names if CATALOG.get(n).category == category}
+        assert members & set(s.instance_unseen) and members & set(s.instance_seen)
+    # Category-level: held-out categories only in unseen.
+    assert set(s.test_categories) == {"cup", "irregular"}
+    assert {CATALOG.get(n).category for n in s.category_unseen} == set(s.test_categories)
+    assert not {CATALOG.get(n).category for n in s.category_seen} & set(s.test_categories)
+    pairs = {n: CATALOG.get(n).category for n in CATALOG.names}
+    assert make_splits(pairs, CATALOG.split_config) == s
+    other = make_splits(pairs, SplitConfig(seed=1))
+    assert other.instance_unseen != s.instance_unseen
+    assert [o.name for o in CATALOG.split("instance", "unseen")] == list(s.instance_unseen)
+
+
+def test_unknown_names_list_what_exists() -> None:
+    with pytest.raises(UnknownNameError, match=r"no object 'vase'; objects are: ball_00, ball_01"):
+        CATALOG.get("vase")
+    with pytest.raises(
+        UnknownNameError, match=r"no split kind 'random'; split kinds are: category"
+    ):
+        CATALOG.split("random", "seen")
+
+
+def test_spec_rejects_bad_values() -> None:
+    spec = CATALOG.get("can_00")
+    with pytest.raises(
+        ConfigError, match=r"mass of can_00 must lie in \[0.001, 2\] kg; got 3.0 kg"
+    ):
+        replace(spec, mass=3.0)
+    with pytest.raises(ConfigError, match="object name must be non-empty letters"):
+        replace(spec, name="a can")
+    with pytest.raises(ConfigError, match="inertia of can_00 must be positive definite"):
+        replace(spec, inertia=(1e-4, 1e-4, 1e-2, 0.0, 0.0, 0.0))
+    with pytest.raises(ConfigError, match=r"solref time constant must lie in \[0.004, 1\] s"):
+        ContactParams(solref=(0.002, 1.0))
+    with pytest.raises(ConfigError, match="condim must be one of 1, 3, 4, 6; got 2"):
+        ContactParams(condim=2)
+
+
+def test_with_scale_follows_similarity_laws() -> None:
+    spec = CATALOG.get("bottle_01")
+    big = spec.with_scale(1.2)
+    assert big.mass == pytest.approx(spec.mass * 1.2**3)
+    assert big.inertia[2] == pytest.approx(spec.inertia[2] * 1.2**5)
+    assert big.metadata.critical_dimension == pytest.approx(spec.metadata.critical_dimension * 1.2)
+    np.testing.assert_allclose(big.load_mesh().extents, spec.load_mesh().extents * 1.2)
+    # Mesh files keep 1 um, the metadata was computed before rounding.
+    np.testing.assert_allclose(big.metadata.extents, big.load_mesh().extents, atol=1e-5)
+
+
+def test_mjcf_model_is_attachable_with_groups_and_explicit_inertia() -> None:
+    spec = CATALOG.get("mug_01")
+    model = spec.mjcf_model()
+    assert not model.find_all("joint")
+    assert "freejoint" not in model.to_xml_string()
+    arena = mjcf.RootElement()
+    frame = arena.worldbody.attach(model)
+    frame.add("freejoint")
+    physics = mjcf.Physics.from_mjcf_model(arena)
+    m = physics.model.ptr
+    groups = {int(g) for g in m.geom_group}
+    assert groups == {2, 3}
+    for i in range(m.ngeom):
+        if m.geom_group[i] == 2:
+            assert m.geom_contype[i] == 0 and m.geom_conaffinity[i] == 0
+        else:
+            assert m.geom_condim[i] == 4
+            np.testing.assert_allclose(m.geom_friction[i], spec.friction)
+    n_collision = int(np.sum(m.geom_group == 3))
+    assert n_collision == len(spec.load_hulls())
+    body = m.nbody - 1
+    assert m.body_mass[body] == pytest.approx(spec.mass)
+    np.testing.assert_allclose(m.body_ipos[body], spec.com, atol=1e-9)
+    np.testing.assert_allclose(
+        np.sort(m.body_inertia[body]), np.sort(np.linalg.eigvalsh(spec.inertia_matrix)), rtol=1e-6
+    )
+
+
+@pytest.mark.parametrize("name", CATALOG.names)
+def test_drop_comes_to_rest_without_warning_or_deep_penetration(name: str) -> None:
+    spec = CATALOG.get(name)
+    result = simulate_drop(spec, duration=1.0)
+    assert result.warnings == {}
+    assert result.rest_time < 1.0
+    assert result.max_penetration <= 0.002
+    # It rests on the table: bottom within 1 mm of the table top, not far from where it fell.
+    assert abs(result.final_position[2]) < 0.001 + abs(spec.metadata.bbox_min[2])
+    assert np.linalg.norm(result.final_position[:2]) < 0.02
+
+
+def test_drop_with_soft_contact_penetrates_deeper() -> None:
+    spec = CATALOG.get("box_00")
+    soft = replace(spec, contact=replace(spec.contact, solref=(0.05, 1.0)))
+    assert (
+        simulate_drop(soft, duration=0.3).max_penetration
+        > 2 * simulate_drop(spec, duration=0.3).max_penetration
+    )
+
+
+def test_drop_scene_compiles_with_table_and_free_joint() -> None:
+    model, data = compile_drop_scene(CATALOG.get("ball_00"))
+    assert model.njnt == 1 and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+    assert model.opt.timestep == pytest.approx(0.002)
+    assert data.qpos[2] == pytest.approx(0.01)
+
+
+def test_render_grid_writes_an_image(tmp_path: Path) -> None:
+    specs = [CATALOG.get("can_00"), CATALOG.get("mug_00"), CATALOG.get("ball_00")]
+    grid = render_grid(specs, tmp_path / "grid.png", columns=2, size=48, settle=0.05)
+    assert grid.shape == (96, 96, 3)
+    # The object tiles are not blank: several distinct colours in each rendered tile.
+    assert len(np.unique(grid[:48, :48].reshape(-1, 3), axis=0)) > 20
+    assert (tmp_path / "grid.png").stat().st_size > 1000
+
+
+def test_cli_list_show_and_split(capsys: pytest.CaptureFixture[str]) -> None:
+    assert _run(["objects", "list"]) == 0
+    out = capsys.readouterr().out
+    assert "bottle_00" in out and f"{len(CATALOG)} objects" in out
+    assert _run(["objects", "list", "--split", "category:unseen"]) == 0
+    out = capsys.readouterr().out
+    assert "cup_00" in out and "bottle_00" not in out
+    assert _run(["objects", "show", "can_01"]) == 0
+    assert '"category": "can"' in capsys.readouterr().out
+    with pytest.raises(ConfigError, match="--split must be KIND:PART"):
+        _run(["objects", "list", "--split", "unseen"])
+
+
+def test_load_rejects_a_malformed_catalog(tmp_path: Path) -> None:
+    (tmp_path / CATALOG_FILE).write_text("version: 7\nobjects: []\n")
+    with pytest.raises(DataFormatError, match="expected a mapping with version 1"):
+        Catalog.load(tmp_path)

@@ -1,0 +1,442 @@
+"""CAN side of the hand: the project's message set (``mia_can.dbc``), :class:`CanBridge` between a
+CAN bus and a hand, and :class:`CanHandClient`, the API an embedded controller drives it with.
+
+Any python-can bus works (socketcan, pcan, kvaser, slcan, virtual): pass the ``can.BusABC``.
+Frames are encoded and decoded with cantools. The bridge validates every frame (known id, exact
+length, every signal in range), counts and drops the rest, and puts a
+:class:`~prosthesis_grasp.hardware.safety.SafeHand` between the bus and the hand.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from prosthesis_grasp._checks import as_array, check_choice, check_positive
+from prosthesis_grasp.errors import HardwareError, ProtocolError
+from prosthesis_grasp.hardware.interface import HandInterface, HandState, ServiceThread
+from prosthesis_grasp.hardware.safety import Fault, SafeHand, SafetyConfig
+from prosthesis_grasp.hardware.serial_protocol import STREAM_CODES
+from prosthesis_grasp.hardware.transmission import rad_to_units, speed_units_to_rad_s
+
+__all__ = [
+    "ACTIONS",
+    "GRASPS",
+    "MODES",
+    "BridgeStats",
+    "CanBridge",
+    "CanHandClient",
+    "decode_frame",
+    "encode_frame",
+    "load_database",
+]
+
+#: Enumerations of the DBC's MODE, GRASP and ACTION signals (``mia_can.dbc`` VAL_ tables).
+MODES: tuple[str, ...] = ("stop", "cancel", "reset")
+GRASPS: tuple[str, ...] = ("cylindrical", "lateral", "pinch", "spherical", "tridigital")
+ACTIONS: tuple[str, ...] = ("open", "close", "partial")
+_SATURATE = 65535
+
+
+@lru_cache(maxsize=1)
+def load_database() -> Any:
+    """Return the cantools database of ``mia_can.dbc`` (loaded once)."""
+    import cantools
+
+    text = resources.files("prosthesis_grasp.hardware").joinpath("mia_can.dbc").read_text()
+    return cantools.database.load_string(text, database_format="dbc")
+
+
+def encode_frame(name: str, signals: dict[str, float]) -> tuple[int, bytes]:
+    """Return ``(arbitration id, data)`` of a message from its physical signal values.
+
+    Raises:
+        UnknownNameError: no message of that name.
+        ProtocolError: a signal is missing or out of its range.
+    """
+    import cantools
+
+    db = load_database()
+    check_choice("CAN message", name, [m.name for m in db.messages])
+    message = db.get_message_by_name(name)
+    try:
+        data = message.encode(signals, strict=True)
+    except (cantools.database.EncodeError, KeyError, ValueError) as exc:
+        raise ProtocolError(f"cannot encode {name} from {signals}: {exc}") from exc
+    return message.frame_id, bytes(data)
+
+
+def decode_frame(arbitration_id: int, data: bytes) -> tuple[str, dict[str, float]]:
+    """Return ``(message name, physical signal values)`` of a frame, checked strictly.
+
+    Raises:
+        ProtocolError: unknown id, wrong length, or a signal outside its DBC range.
+    """
+    import cantools
+
+    db = load_database()
+    try:
+        message = db.get_message_by_frame_id(arbitration_id)
+    except KeyError as exc:
+        known = ", ".join(f"0x{m.frame_id:03X}" for m in db.messages)
+        raise ProtocolError(f"unknown CAN id 0x{arbitration_id:X}; known ids are {known}") from exc
+    if len(data) != message.length:
+        raise ProtocolError(
+            f"{message.name} (0x{arbitration_id:03X}) must have {message.length} data bytes; "
+            f"got {len(data)}"
+        )
+    try:
+        values = message.decode(bytes(data), decode_choices=False, scaling=True)
+    except (cantools.database.DecodeError, ValueError) as exc:
+        raise ProtocolError(f"cannot decode {message.name}: {exc}") from exc
+    for sig in message.signals:
+        value = float(values[sig.name])
+        # Half a resolution step of tolerance: ranges are physical, raw values integers.
+        tol = 0.5 * abs(sig.scale)
+        if not (sig.minimum - tol <= value <= sig.maximum + tol):
+            raise ProtocolError(
+                f"{message.name}.{sig.name} must lie in [{sig.minimum:g}, {sig.maximum:g}] "
+                f"{sig.unit or ''}; got {value:g}".rstrip()
+            )
+    return message.name, {k: float(v) for k, v in values.items()}
+
+
+@dataclass
+class BridgeStats:
+    """Frame counters of a bridge or client: received, accepted, malformed (by reason, with the
+    last message), sent, and commands refused by the hand."""
+
+    received: int = 0
+    accepted: int = 0
+    malformed: int = 0
+    sent: int = 0
+    refused: int = 0
+    last_error: str = ""
+    malformed_by_reason: dict[str, int] = field(default_factory=dict)
+
+
+def _reason(message: str) -> str:
+    if message.startswith("unknown CAN id"):
+        return "unknown_id"
+    if "data bytes" in message or "Wrong data size" in message:
+        return "wrong_length"
+    return "out_of_range"
+
+
+class CanBridge:
+    """Forward between a CAN bus and a hand, behind the safety layer.
+
+    Args:
+        bus: a python-can bus.
+        hand: the hand endpoint (e.g. a :class:`~prosthesis_grasp.hardware.driver.MiaSerialDriver`).
+        safety: limits; heartbeat supervision is on by default (300 ms).
+        status_period_s: time between status frame sets, s (20 ms: 50 Hz).
+        heartbeat_period_s: time between bridge heartbeats, s.
+        clock: monotonic time source, s.
+    """
+
+    def __init__(
+        self,
+        bus: Any,
+        hand: HandInterface,
+        *,
+        safety: SafetyConfig | None = None,
+        status_period_s: float = 0.02,
+        heartbeat_period_s: float = 0.1,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.bus = bus
+        self.safe = SafeHand(hand, safety or SafetyConfig(heartbeat_timeout_s=0.3), clock=clock)
+        self._status_period = check_positive("status_period_s", status_period_s, unit="s")
+        self._heartbeat_period = check_positive("heartbeat_period_s", heartbeat_period_s, unit="s")
+        self._clock = clock
+        self._next_status = -np.inf
+        self._next_heartbeat = -np.inf
+        self._counter = 0
+        self.stats = BridgeStats()
+        self._thread: ServiceThread | None = None
+        for stream in STREAM_CODES:
+            hand.set_stream(stream, True)
+
+    def _send(self, name: str, signals: dict[str, float]) -> None:
+        import can
+
+        arbitration_id, data = encode_frame(name, signals)
+        self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
+        self.stats.sent += 1
+
+    def _receive_all(self, limit: int = 256) -> list[tuple[str, dict[str, float]]]:
+        frames = []
+        for _ in range(limit):
+            message = self.bus.recv(timeout=0.0)
+            if message is None:
+                break
+            self.stats.received += 1
+            try:
+                if message.is_extended_id or message.is_remote_frame or message.is_error_frame:
+                    raise ProtocolError(
+                        f"unknown CAN id 0x{message.arbitration_id:X} (extended, remote or error "
+                        f"frame); the message set uses standard data frames"
+                    )
+                frames.append(decode_frame(message.arbitration_id, bytes(message.data)))
+            except ProtocolError as exc:
+                self.stats.malformed += 1
+                self.stats.last_error = str(exc)
+                reason = _reason(str(exc))
+                self.stats.malformed_by_reason[reason] = (
+                    self.stats.malformed_by_reason.get(reason, 0) + 1
+                )
+                self.safe.note_malformed()
+        return frames
+
+    def service(self, now: float | None = None) -> None:
+        """Read and execute every waiting frame (MODE frames first), service the safe hand,
+        send status and heartbeat frames when due."""
+        now = self._clock() if now is None else now
+        frames = self._receive_all()
+        # Stop, cancel and reset first: they win over motion commands of the same cycle.
+        frames.sort(key=lambda f: f[0] != "MIA_MODE")
+        refused_before = self.safe.stats.rejected
+        for name, values in frames:
+            self.stats.accepted += 1
+            self._execute(name, values, now)
+        self.stats.refused += self.safe.stats.rejected - refused_before
+        self.safe.service(now)
+        if now >= self._next_status:
+            self._next_status = now + self._status_period
+            self._publish_status()
+        if now >= self._next_heartbeat:
+            self._next_heartbeat = now + self._heartbeat_period
+            self._send(
+                "BRIDGE_HEARTBEAT",
+                {
+                    "COUNTER": self._counter,
+                    "HAND_CONNECTED": int(self.safe.state().connected),
+                    "LATCHED": int(self.safe.latched),
+                },
+            )
+
+    def _execute(self, name: str, v: dict[str, float], now: float) -> None:
+        safe = self.safe
+        if name == "MIA_MODE":
+            mode = MODES[int(v["MODE"])]
+            if mode == "stop":
+                safe.stop()
+            elif mode == "cancel":
+                safe.cancel()
+            else:
+                safe.reset(now)
+        elif name == "CONTROLLER_HEARTBEAT":
+            safe.heartbeat(now)
+        elif name == "MIA_CMD_POSITION":
+            safe.set_positions_rad([v["THUMB_POS"], v["MRL_POS"], v["INDEX_POS"]])
+        elif name == "MIA_CMD_VELOCITY":
+            try:
+                safe.set_velocities_rad_s([v["THUMB_VEL"], v["MRL_VEL"], v["INDEX_VEL"]])
+            except HardwareError as exc:
+                self.stats.refused += 1
+                self.stats.last_error = str(exc)
+        elif name == "MIA_CMD_GRASP":
+            action = ACTIONS[int(v["ACTION"])]
+            percent = int(v["PERCENT"]) if action == "partial" else 100
+            safe.grasp(GRASPS[int(v["GRASP"])], action, percent)
+        else:  # a status frame from another bridge on the bus: not for us
+            return
+
+    def _publish_status(self) -> None:
+        state = self.safe.state()
+        self._counter = (self._counter + 1) % 256
+        if np.all(np.isfinite(state.positions)):
+            q = np.clip(state.positions_rad, -1.5, 1.5)
+            self._send(
+                "MIA_STATUS_POSITION",
+                {"THUMB_POS": q[0], "MRL_POS": q[1], "INDEX_POS": q[2], "COUNTER": self._counter},
+            )
+            if np.all(np.isfinite(state.speeds)):
+                w = np.clip(speed_units_to_rad_s(state.speeds, state.positions), -6.0, 6.0)
+                speed = {"THUMB_VEL": w[0], "MRL_VEL": w[1], "INDEX_VEL": w[2]}
+                self._send("MIA_STATUS_SPEED", speed)
+        if np.all(np.isfinite(state.currents)):
+            c = np.clip(np.abs(state.currents), 0, 1024)
+            current = {"THUMB_CUR": c[0], "MRL_CUR": c[1], "INDEX_CUR": c[2]}
+            self._send("MIA_STATUS_CURRENT", current)
+        if np.all(np.isfinite(state.strain)):
+            s = np.clip(state.strain, -9999, 9999)
+            self._send(
+                "MIA_STATUS_FORCE_NORMAL",
+                {"THUMB_NORMAL": s[0, 0], "MRL_NORMAL": s[1, 0], "INDEX_NORMAL": s[2, 0]},
+            )
+            self._send(
+                "MIA_STATUS_FORCE_TANGENTIAL",
+                {
+                    "THUMB_TANGENTIAL": s[0, 1],
+                    "MRL_TANGENTIAL": s[1, 1],
+                    "INDEX_TANGENTIAL": s[2, 1],
+                },
+            )
+        self._send(
+            "MIA_STATUS_FAULT",
+            {
+                "FAULTS": int(self.safe.faults),
+                "MALFORMED": min(self.stats.malformed, _SATURATE),
+                "CLAMPED": min(self.safe.stats.clamped, _SATURATE),
+                "REJECTED": min(self.safe.stats.rejected, _SATURATE),
+                "COUNTER": self._counter,
+            },
+        )
+
+    def start(self, period_s: float = 0.002) -> CanBridge:
+        """Service the bridge in a background thread every ``period_s`` s; return self."""
+        if self._thread is None:
+            self._thread = ServiceThread(self.service, period_s, name="can-bridge").start()
+        return self
+
+    def stop(self) -> None:
+        """Stop the background thread (if any)."""
+        if self._thread is not None:
+            thread, self._thread = self._thread, None
+            thread.stop()
+
+
+class CanHandClient:
+    """The controller's side: send targets, grasps, stop/cancel/reset and heartbeats; read the
+    bridge's status frames.
+
+    Args:
+        bus: a python-can bus on the same network as the bridge.
+        heartbeat_period_s: time between heartbeats sent by :meth:`service`, s.
+        bridge_timeout_s: the bridge counts as lost after this long without its heartbeat, s.
+        clock: monotonic time source, s.
+    """
+
+    def __init__(
+        self,
+        bus: Any,
+        *,
+        heartbeat_period_s: float = 0.1,
+        bridge_timeout_s: float = 0.3,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.bus = bus
+        self._heartbeat_period = check_positive("heartbeat_period_s", heartbeat_period_s, unit="s")
+        self._bridge_timeout = check_positive("bridge_timeout_s", bridge_timeout_s, unit="s")
+        self._clock = clock
+        self._next_heartbeat = -np.inf
+        self._counter = 0
+        self._last_bridge: float | None = None
+        self._state = HandState()
+        self._positions_rad = np.full(3, np.nan)
+        self.faults = Fault.NONE
+        self.bridge_counters: dict[str, int] = {}
+        self.hand_connected = False
+        self.stats = BridgeStats()
+
+    def _send(self, name: str, signals: dict[str, float]) -> None:
+        import can
+
+        arbitration_id, data = encode_frame(name, signals)
+        self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
+        self.stats.sent += 1
+
+    def set_positions_rad(self, rad: ArrayLike) -> None:
+        """Send joint angle targets, rad (thumb, mrl, index), clipped to the frame's ranges."""
+        q = as_array("joint angle targets", rad, (3,))
+        q = np.clip(q, [0.0, 0.0, -1.4], [1.135, 1.397, 1.4])
+        self._send("MIA_CMD_POSITION", {"THUMB_POS": q[0], "MRL_POS": q[1], "INDEX_POS": q[2]})
+
+    def set_velocities_rad_s(self, omega: ArrayLike) -> None:
+        """Send joint speed targets, rad/s, clipped to the frame's ranges."""
+        limit = np.array([2.3, 4.6, 5.7])  # the frame's ranges, rad/s
+        w = np.clip(as_array("joint speed targets", omega, (3,)), -limit, limit)
+        self._send("MIA_CMD_VELOCITY", {"THUMB_VEL": w[0], "MRL_VEL": w[1], "INDEX_VEL": w[2]})
+
+    def grasp(self, grasp: str, action: str = "close", percent: int = 100) -> None:
+        """Send a preset grasp command."""
+        check_choice("grasp", grasp, GRASPS)
+        check_choice("grasp action", action, ACTIONS)
+        self._send(
+            "MIA_CMD_GRASP",
+            {"GRASP": GRASPS.index(grasp), "ACTION": ACTIONS.index(action), "PERCENT": percent},
+        )
+
+    def stop(self) -> None:
+        """Hold the hand and latch it (until :meth:`reset`)."""
+        self._send("MIA_MODE", {"MODE": MODES.index("stop")})
+
+    def cancel(self) -> None:
+        """Open the hand and latch it (until :meth:`reset`)."""
+        self._send("MIA_MODE", {"MODE": MODES.index("cancel")})
+
+    def reset(self) -> None:
+        """Clear the bridge's latches and faults."""
+        self._send("MIA_MODE", {"MODE": MODES.index("reset")})
+
+    def heartbeat(self) -> None:
+        """Send one heartbeat now."""
+        self._counter = (self._counter + 1) % 256
+        self._send("CONTROLLER_HEARTBEAT", {"COUNTER": self._counter})
+
+    def service(self, now: float | None = None) -> None:
+        """Send the heartbeat when due and read every waiting status frame."""
+        now = self._clock() if now is None else now
+        if now >= self._next_heartbeat:
+            self._next_heartbeat = now + self._heartbeat_period
+            self.heartbeat()
+        for _ in range(256):
+            message = self.bus.recv(timeout=0.0)
+            if message is None:
+                break
+            self.stats.received += 1
+            try:
+                name, v = decode_frame(message.arbitration_id, bytes(message.data))
+            except ProtocolError as exc:
+                self.stats.malformed += 1
+                self.stats.last_error = str(exc)
+                continue
+            self.stats.accepted += 1
+            self._apply(name, v, now)
+
+    def _apply(self, name: str, v: dict[str, float], now: float) -> None:
+        from dataclasses import replace
+
+        s = self._state
+        if name == "MIA_STATUS_POSITION":
+            self._positions_rad = np.array([v["THUMB_POS"], v["MRL_POS"], v["INDEX_POS"]])
+            self._state = replace(s, positions=rad_to_units(self._positions_rad), time=now)
+        elif name == "MIA_STATUS_CURRENT":
+            cur = np.array([v["THUMB_CUR"], v["MRL_CUR"], v["INDEX_CUR"]])
+            self._state = replace(s, currents=cur, time=now)
+        elif name in ("MIA_STATUS_FORCE_NORMAL", "MIA_STATUS_FORCE_TANGENTIAL"):
+            col = 0 if name.endswith("NORMAL") else 1
+            key = "NORMAL" if col == 0 else "TANGENTIAL"
+            strain = s.strain.copy()
+            strain[:, col] = [v[f"THUMB_{key}"], v[f"MRL_{key}"], v[f"INDEX_{key}"]]
+            self._state = replace(s, strain=strain, time=now)
+        elif name == "MIA_STATUS_FAULT":
+            self.faults = Fault(int(v["FAULTS"]))
+            self.bridge_counters = {k: int(v[k]) for k in ("MALFORMED", "CLAMPED", "REJECTED")}
+        elif name == "BRIDGE_HEARTBEAT":
+            self._last_bridge = now
+            self.hand_connected = bool(v["HAND_CONNECTED"])
+            self._state = replace(s, connected=self.hand_connected)
+
+    def bridge_alive(self, now: float | None = None) -> bool:
+        """Whether a bridge heartbeat came within ``bridge_timeout_s``."""
+        now = self._clock() if now is None else now
+        return self._last_bridge is not None and now - self._last_bridge <= self._bridge_timeout
+
+    def state(self) -> HandState:
+        """The latest readings (positions in motor units, from the status angles)."""
+        return self._state
+
+    @property
+    def positions_rad(self) -> NDArray[np.float64]:
+        """The latest measured joint angles, rad."""
+        return self._positions_rad.copy()

@@ -1,0 +1,163 @@
+"""A fixed-rate loop of plain callable stages (camera -> perception -> policy -> trigger ->
+driver) with per-stage latency statistics and overrun counts.
+
+Cycle ``k`` is released at ``t0 + k / rate_hz`` (absolute deadlines, no drift). The first stage
+receives a :class:`Tick`; each later stage receives the previous stage's output. A cycle that
+ends after its deadline (the next release) is an overrun; releases already missed are skipped
+and counted, so the loop never runs a burst of late cycles.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from prosthesis_grasp._checks import check_positive
+from prosthesis_grasp.errors import ConfigError
+
+__all__ = ["LatencyStats", "LoopStats", "RealtimeLoop", "Tick"]
+
+#: Default loop rate, Hz (issue 9; DexPoint and the env control at 20-50 Hz).
+DEFAULT_RATE_HZ = 50.0
+
+
+@dataclass(frozen=True)
+class Tick:
+    """What the first stage receives: the cycle index and its release time (clock, s)."""
+
+    index: int
+    release_time: float
+
+
+@dataclass(frozen=True)
+class LatencyStats:
+    """Latency summary, s: median, 99th percentile, maximum, over ``count`` samples."""
+
+    median: float
+    p99: float
+    max: float
+    count: int
+
+    @classmethod
+    def of(cls, samples: Sequence[float]) -> LatencyStats:
+        """Summarise samples (s); NaN statistics for no samples."""
+        if len(samples) == 0:
+            return cls(float("nan"), float("nan"), float("nan"), 0)
+        a = np.asarray(samples, float)
+        return cls(float(np.median(a)), float(np.percentile(a, 99)), float(a.max()), a.size)
+
+
+@dataclass(frozen=True)
+class LoopStats:
+    """Result of a run: cycles run, overruns, skipped releases, per-stage latency, the cycle's
+    end-to-end latency (release to last stage done, s) and release jitter (s)."""
+
+    cycles: int
+    overruns: int
+    skipped: int
+    stages: dict[str, LatencyStats]
+    end_to_end: LatencyStats
+    jitter: LatencyStats
+
+
+class RealtimeLoop:
+    """Run named stages at a fixed rate.
+
+    Args:
+        stages: ``(name, callable)`` pairs, run in order each cycle.
+        rate_hz: cycles per second (50 Hz by default).
+        clock: monotonic time source, s (injectable).
+        sleep: sleep function, s (injectable; a fake clock's sleep advances it).
+    """
+
+    def __init__(
+        self,
+        stages: Sequence[tuple[str, Callable[[Any], Any]]],
+        *,
+        rate_hz: float = DEFAULT_RATE_HZ,
+        clock: Callable[[], float] = time.perf_counter,
+        sleep: Callable[[float], None] = time.sleep,
+    ) -> None:
+        if len(stages) == 0:
+            raise ConfigError("a loop needs at least one stage; got none")
+        names = [name for name, _ in stages]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"stage names must be unique; got {names}")
+        for name, stage in stages:
+            if not callable(stage):
+                raise ConfigError(f"stage {name!r} must be callable; got {stage!r}")
+        self.stages = list(stages)
+        self.rate_hz = check_positive("rate_hz", rate_hz, unit="Hz")
+        self.period = 1.0 / self.rate_hz
+        self._clock = clock
+        self._sleep = sleep
+        self.last_output: Any = None
+
+    def run(
+        self,
+        n_cycles: int | None = None,
+        *,
+        duration_s: float | None = None,
+        until: Callable[[], bool] | None = None,
+    ) -> LoopStats:
+        """Run until ``n_cycles`` cycles, ``duration_s`` seconds, or ``until()`` is true (checked
+        after each cycle), whichever comes first; return the statistics.
+
+        Raises:
+            ConfigError: no stopping condition, or a negative count or duration.
+        """
+        if n_cycles is None and duration_s is None and until is None:
+            raise ConfigError("run needs n_cycles, duration_s or until; got none of them")
+        if n_cycles is not None and n_cycles < 0:
+            raise ConfigError(f"n_cycles must be >= 0; got {n_cycles}")
+        if duration_s is not None:
+            check_positive("duration_s", duration_s, unit="s", allow_zero=True)
+        per_stage: dict[str, list[float]] = {name: [] for name, _ in self.stages}
+        e2e: list[float] = []
+        jitter: list[float] = []
+        overruns = skipped = cycles = 0
+        t0 = self._clock()
+        k = 0
+        while n_cycles is None or cycles < n_cycles:
+            release = t0 + k * self.period
+            # k * period, not release - t0: exact at the end even for a large clock offset.
+            if duration_s is not None and k * self.period >= duration_s - 1e-12:
+                break
+            now = self._clock()
+            if now < release:
+                self._sleep(release - now)
+            start = self._clock()
+            jitter.append(max(0.0, start - release))
+            value: Any = Tick(k, release)
+            before = start
+            for name, stage in self.stages:
+                value = stage(value)
+                after = self._clock()
+                per_stage[name].append(after - before)
+                before = after
+            self.last_output = value
+            e2e.append(before - release)
+            cycles += 1
+            deadline = release + self.period
+            if before > deadline:
+                overruns += 1
+                next_k = math.floor((before - t0) / self.period) + 1
+                skipped += next_k - (k + 1)
+                k = next_k
+            else:
+                k += 1
+            if until is not None and until():
+                break
+        return LoopStats(
+            cycles=cycles,
+            overruns=overruns,
+            skipped=skipped,
+            stages={name: LatencyStats.of(v) for name, v in per_stage.items()},
+            end_to_end=LatencyStats.of(e2e),
+            jitter=LatencyStats.of(jitter),
+        )

@@ -1,0 +1,347 @@
+"""The safety layer in front of any hand endpoint: clamping, slew limits, a watchdog, heartbeat
+loss, and latched stop and cancel that always win.
+
+:class:`SafeHand` wraps a :class:`~prosthesis_grasp.hardware.interface.HandInterface`. Position
+targets are clamped to the motor limits and reached through a ramp no faster than the slew
+limit, advanced in :meth:`SafeHand.service`. With no valid command for ``watchdog_timeout_s``
+(or no heartbeat for ``heartbeat_timeout_s``) the hand holds or opens and a fault is latched.
+``stop`` (hold: every motor's speed set to 0, as Prensilia's driver pauses,
+``mia_hand_driver/src/cpp_driver.cpp`` pause) and ``cancel`` (open) latch until :meth:`reset`;
+while latched every motion command is refused and counted.
+"""
+
+from __future__ import annotations
+
+import enum
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from prosthesis_grasp._checks import as_array, check_choice, check_positive
+from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.hardware.interface import HandInterface, HandState
+from prosthesis_grasp.hardware.transmission import (
+    MAX_SPEED_UNITS,
+    MOTOR_NAMES,
+    POSITION_LIMITS_UNITS,
+    UNITS_PER_S_PER_SPEED,
+    motor_index,
+)
+
+__all__ = ["Fault", "SafeHand", "SafetyConfig", "SafetyStats"]
+
+#: The open pose, motor units (thumb, mrl, index).
+OPEN_POSE_UNITS = np.zeros(3)
+
+
+class Fault(enum.IntFlag):
+    """Fault and latch bits, as sent in the CAN status frame (``mia_can.dbc``, ``FAULTS``)."""
+
+    NONE = 0
+    WATCHDOG = 1
+    HEARTBEAT_LOST = 2
+    HAND_LOST = 4
+    STOPPED = 8
+    CANCELLED = 16
+    CLAMPED = 32
+    MALFORMED = 64
+
+
+_LATCHES = Fault.WATCHDOG | Fault.HEARTBEAT_LOST | Fault.STOPPED | Fault.CANCELLED
+
+
+def _default_limits() -> tuple[tuple[float, float], ...]:
+    return tuple((float(lo), float(hi)) for lo, hi in POSITION_LIMITS_UNITS)
+
+
+def _default_slew() -> tuple[float, ...]:
+    # Full motor speed at speed 90, motor units/s (transmission.UNITS_PER_S_PER_SPEED).
+    return tuple(float(v) for v in UNITS_PER_S_PER_SPEED * MAX_SPEED_UNITS)
+
+
+@dataclass(frozen=True)
+class SafetyConfig:
+    """Safety limits.
+
+    Attributes:
+        position_limits_units: (low, high) per motor, motor units (thumb, mrl, index); must lie
+            inside the command ranges.
+        max_slew_units_per_s: fastest target change per motor, motor units/s (default: the
+            motors' full speed, 517 / 840 / 679 units/s).
+        max_speed_units: largest speed command, speed units (<= 90).
+        watchdog_timeout_s: no valid command for this long trips the watchdog, s (default 0.2 s:
+            ten missed 50 Hz command periods).
+        watchdog_action: ``hold`` (stop where it is) or ``open``.
+        heartbeat_timeout_s: no heartbeat for this long is a heartbeat loss, s; ``None`` turns
+            heartbeat supervision off (direct Python use).
+    """
+
+    position_limits_units: tuple[tuple[float, float], ...] = field(default_factory=_default_limits)
+    max_slew_units_per_s: tuple[float, ...] = field(default_factory=_default_slew)
+    max_speed_units: int = MAX_SPEED_UNITS
+    watchdog_timeout_s: float = 0.2
+    watchdog_action: str = "hold"
+    heartbeat_timeout_s: float | None = None
+
+    def __post_init__(self) -> None:
+        limits = as_array("position_limits_units", self.position_limits_units, (3, 2))
+        if np.any(limits[:, 0] > limits[:, 1]) or np.any(
+            (limits < POSITION_LIMITS_UNITS[:, :1]) | (limits > POSITION_LIMITS_UNITS[:, 1:])
+        ):
+            raise ConfigError(
+                f"position_limits_units must be ordered (low, high) inside the command ranges "
+                f"{POSITION_LIMITS_UNITS.tolist()}; got {limits.tolist()}"
+            )
+        slew = as_array("max_slew_units_per_s", self.max_slew_units_per_s, (3,))
+        if np.any(slew <= 0):
+            raise ConfigError(f"max_slew_units_per_s must be positive; got {slew.tolist()}")
+        if not 0 <= self.max_speed_units <= MAX_SPEED_UNITS:
+            raise ConfigError(
+                f"max_speed_units must lie in [0, {MAX_SPEED_UNITS}]; got {self.max_speed_units}"
+            )
+        check_positive("watchdog_timeout_s", self.watchdog_timeout_s, unit="s")
+        check_choice("watchdog action", self.watchdog_action, ("hold", "open"))
+        if self.heartbeat_timeout_s is not None:
+            check_positive("heartbeat_timeout_s", self.heartbeat_timeout_s, unit="s")
+
+
+@dataclass
+class SafetyStats:
+    """Counters: clamped values, refused commands (with the last reason), watchdog and heartbeat
+    trips."""
+
+    clamped: int = 0
+    rejected: int = 0
+    watchdog_trips: int = 0
+    heartbeat_trips: int = 0
+    last_rejection: str = ""
+
+
+class SafeHand(HandInterface):
+    """A hand endpoint behind the safety layer.
+
+    Args:
+        hand: the endpoint to protect (serial driver, simulated hand).
+        config: the limits.
+        clock: monotonic time source, s (injectable, so that watchdog tests are exact).
+    """
+
+    def __init__(
+        self,
+        hand: HandInterface,
+        config: SafetyConfig | None = None,
+        *,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.hand = hand
+        self.config = config or SafetyConfig()
+        self._clock = clock
+        self._limits = np.array(self.config.position_limits_units, float)
+        self._slew = np.array(self.config.max_slew_units_per_s, float)
+        self._desired = np.full(3, np.nan)  # ramp goal per motor (NaN: not in position mode)
+        self._ramp = np.full(3, np.nan)  # current ramp value, motor units
+        self._sent = np.full(3, np.nan)  # last integer target sent
+        self._speed_mode = np.zeros(3, bool)
+        self._speeds = np.zeros(3)
+        self._faults = Fault.NONE
+        self._last_command: float | None = None
+        self._last_heartbeat: float | None = None
+        self._last_service: float | None = None
+        self.stats = SafetyStats()
+
+    # ------------------------------------------------------------------ status
+
+    @property
+    def faults(self) -> Fault:
+        """The fault and latch bits now set."""
+        return self._faults
+
+    @property
+    def latched(self) -> bool:
+        """Whether motion commands are refused (stopped, cancelled, watchdog or heartbeat)."""
+        return bool(self._faults & _LATCHES)
+
+    def state(self) -> HandState:
+        """The protected hand's readings."""
+        return self.hand.state()
+
+    def note_malformed(self) -> None:
+        """Record that a malformed frame or line reached this hand's controller."""
+        self._faults |= Fault.MALFORMED
+
+    # ------------------------------------------------------------------ latches
+
+    def stop(self) -> None:
+        """Hold every motor where it is (speed 0) and refuse motion until :meth:`reset`."""
+        self._faults |= Fault.STOPPED
+        self._hold()
+
+    def cancel(self) -> None:
+        """Open the hand (ramped) and refuse motion until :meth:`reset`."""
+        self._faults |= Fault.CANCELLED
+        self._open()
+
+    def reset(self, now: float | None = None) -> None:
+        """Clear the latches and faults; the watchdog is re-armed by the next command."""
+        self._faults = Fault.NONE
+        self._last_command = None
+        self._last_heartbeat = self._clock() if now is None else now
+
+    def heartbeat(self, now: float | None = None) -> None:
+        """Record a heartbeat from the controller (arms heartbeat supervision)."""
+        self._last_heartbeat = self._clock() if now is None else now
+
+    def _hold(self) -> None:
+        self._desired[:] = np.nan
+        self._ramp[:] = np.nan
+        self._speed_mode[:] = True
+        self._speeds[:] = 0.0
+        for name in MOTOR_NAMES:
+            self.hand.set_motor_speed(name, 0)
+
+    def _open(self) -> None:
+        self._start_ramps()
+        self._desired[:] = OPEN_POSE_UNITS
+        self._speed_mode[:] = False
+
+    # ------------------------------------------------------------------ commands
+
+    def _accept(self, what: str, now: float) -> bool:
+        if self.latched:
+            self.stats.rejected += 1
+            self.stats.last_rejection = f"{what} refused: latched faults {self._faults!r}"
+            return False
+        self._last_command = now
+        return True
+
+    def _start_ramps(self) -> None:
+        """Start each idle ramp at the measured position (the open pose if none yet)."""
+        measured = self.hand.state().positions
+        start = np.where(np.isfinite(measured), measured, OPEN_POSE_UNITS)
+        self._ramp = np.where(np.isfinite(self._ramp), self._ramp, start)
+
+    def set_motor_position(self, motor: str, position: int) -> None:
+        """Set a motor's position goal (clamped); the ramp reaches it at the slew limit."""
+        i = motor_index(motor)
+        now = self._clock()
+        if not self._accept(f"{motor} position {position}", now):
+            return
+        value = float(position)
+        clamped = float(np.clip(value, *self._limits[i]))
+        if clamped != value:
+            self.stats.clamped += 1
+            self._faults |= Fault.CLAMPED
+        self._start_ramps()
+        self._desired[i] = clamped
+        self._speed_mode[i] = False
+
+    def set_motor_speed(self, motor: str, speed: int) -> None:
+        """Run a motor at a speed (clamped to ``max_speed_units``; zeroed at a limit)."""
+        i = motor_index(motor)
+        now = self._clock()
+        if not self._accept(f"{motor} speed {speed}", now):
+            return
+        limit = self.config.max_speed_units
+        clamped = int(np.clip(speed, -limit, limit))
+        if clamped != speed:
+            self.stats.clamped += 1
+            self._faults |= Fault.CLAMPED
+        self._desired[i] = np.nan
+        self._ramp[i] = np.nan
+        self._sent[i] = np.nan
+        self._speed_mode[i] = True
+        self._speeds[i] = clamped
+        self.hand.set_motor_speed(motor, self._limited_speed(i, clamped))
+
+    def _limited_speed(self, i: int, speed: float) -> int:
+        position = self.hand.state().positions[i]
+        low, high = self._limits[i]
+        if np.isfinite(position) and (
+            (speed > 0 and position >= high) or (speed < 0 and position <= low)
+        ):
+            return 0
+        return int(speed)
+
+    def set_finger_force(self, motor: str, force: int) -> None:
+        """Forward a force reference (0-99)."""
+        if self._accept(f"{motor} force {force}", self._clock()):
+            self.hand.set_finger_force(motor, force)
+
+    def grasp(self, grasp: str, action: str = "close", percent: int = 100) -> None:
+        """Forward a preset grasp to the hand's firmware (its presets stay inside the limits)."""
+        if self._accept(f"grasp {grasp} {action}", self._clock()):
+            self._desired[:] = np.nan
+            self._ramp[:] = np.nan
+            self._sent[:] = np.nan
+            self.hand.grasp(grasp, action, percent)
+
+    def set_stream(self, stream: str, on: bool) -> None:
+        """Forward a stream switch (allowed while latched)."""
+        self.hand.set_stream(stream, on)
+
+    # ------------------------------------------------------------------ periodic
+
+    def service(self, now: float | None = None) -> None:
+        """Service the hand, supervise the watchdog and heartbeat, advance the ramps."""
+        now = self._clock() if now is None else now
+        self.hand.service(now)
+        self._supervise(now)
+        dt = 0.0 if self._last_service is None else max(0.0, now - self._last_service)
+        self._last_service = now
+        self._advance_ramps(dt)
+        self._guard_speeds()
+
+    def _supervise(self, now: float) -> None:
+        cfg = self.config
+        if not self.hand.state().connected:
+            self._faults |= Fault.HAND_LOST
+        else:
+            self._faults &= ~Fault.HAND_LOST
+        if self.latched:
+            return
+        tripped = Fault.NONE
+        if self._last_command is not None and now - self._last_command > cfg.watchdog_timeout_s:
+            tripped = Fault.WATCHDOG
+            self.stats.watchdog_trips += 1
+        elif (
+            cfg.heartbeat_timeout_s is not None
+            and self._last_heartbeat is not None
+            and now - self._last_heartbeat > cfg.heartbeat_timeout_s
+        ):
+            tripped = Fault.HEARTBEAT_LOST
+            self.stats.heartbeat_trips += 1
+        if tripped:
+            self._faults |= tripped
+            if cfg.watchdog_action == "open":
+                self._open()
+            else:
+                self._hold()
+
+    def _advance_ramps(self, dt: float) -> None:
+        active = np.isfinite(self._desired) & ~self._speed_mode
+        if not np.any(active):
+            return
+        step = self._slew * dt
+        delta = np.clip(self._desired - self._ramp, -step, step)
+        self._ramp = np.where(active, self._ramp + delta, self._ramp)
+        target = np.clip(np.rint(self._ramp), self._limits[:, 0], self._limits[:, 1])
+        for i in np.flatnonzero(active & (target != self._sent)):
+            self.hand.set_motor_position(MOTOR_NAMES[i], int(target[i]))
+            self._sent[i] = target[i]
+
+    def _guard_speeds(self) -> None:
+        for i in np.flatnonzero(self._speed_mode & (self._speeds != 0)):
+            if self._limited_speed(i, self._speeds[i]) == 0:
+                self._speeds[i] = 0.0
+                self.hand.set_motor_speed(MOTOR_NAMES[i], 0)
+
+    def ramp_targets(self) -> NDArray[np.float64]:
+        """The position targets now being sent, motor units (NaN for motors not ramping)."""
+        return np.where(np.isfinite(self._desired), self._sent, np.nan)
+
+    def close(self) -> None:
+        """Close the protected hand."""
+        self.hand.close()

@@ -17,7 +17,13 @@ from prosthesis_grasp.errors import ProsthesisGraspError
 __all__ = ["build_parser", "main"]
 
 #: Modules whose ``register(subparsers)`` adds a sub-command, in the order ``--help`` lists them.
-COMMAND_MODULES = ("prosthesis_grasp.demo", "prosthesis_grasp.hands.cli")
+COMMAND_MODULES = (
+    "prosthesis_grasp.demo",
+    "prosthesis_grasp.hands.cli",
+    "prosthesis_grasp.objects.cli",
+    "prosthesis_grasp.trajectories.cli",
+    "prosthesis_grasp.emg.cli",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -218,8 +218,8 @@ def test_total_mass_within_5_percent_of_480_g() -> None:
 def test_closing_time_within_20_percent_of_motor_speed_figures(preset: str) -> None:
     measured, predicted = closing_time(mia_right(), preset)
     # Datasheet-derived speeds: MRL 4.6 rad/s and thumb 2.3 rad/s (MIA_HAND.md).
-    assert MRL_MAX_SPEED == pytest.approx(4.6, abs=0.01)
-    assert THUMB_MAX_SPEED == pytest.approx(2.3, abs=0.01)
+    assert pytest.approx(4.6, abs=0.01) == MRL_MAX_SPEED
+    assert pytest.approx(2.3, abs=0.01) == THUMB_MAX_SPEED
     assert measured == pytest.approx(predicted, rel=0.2)
 
 

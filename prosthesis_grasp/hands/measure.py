@@ -77,20 +77,25 @@ def grip_force(
     diameter: float = 0.065,
     length: float = 0.2,
     close_s: float = 1.0,
-    distal_offset: float = 0.04,
+    distal_offset: float = -0.02,
+    radial_offset: float = -0.02,
 ) -> GripMeasurement:
     """Close ``preset`` on a fixed cylinder and measure the contact forces.
 
     The cylinder's axis runs along the palm's x axis (parallel to the finger flexion axes), its
-    surface 3 mm off the palm along the palm normal and its centre ``distal_offset`` (m) beyond
-    the grasp site towards the fingertips, where thumb and fingers meet around it in a power
-    grasp; it touches nothing while the hand is open. The hand is fixed with its root frame at
+    surface 3 mm off the palm along the palm normal and its centre shifted from the grasp site
+    by ``distal_offset`` (m, along +y, towards the fingertips) and ``radial_offset`` (m, along
+    +x, towards the thumb). The defaults put it 4 cm distal of the Mia's palm face centre,
+    where thumb and fingers meet around it in a power grasp; it touches nothing while the hand
+    is open. The hand is fixed with its root frame at
     the world origin, so palm and world coordinates agree.
     """
     scene = hand_scene(spec, pose=Pose(), free_floating=False, floor=False)
     site = spec.grasp_site.pose
     normal = site.rotation[:, 2]
-    centre = site.pos + normal * (diameter / 2 + 0.003) + np.array([0.0, distal_offset, 0.0])
+    centre = (
+        site.pos + normal * (diameter / 2 + 0.003) + np.array([radial_offset, distal_offset, 0.0])
+    )
     # Cylinder z axis along palm x: rotate 90 deg about palm y.
     axis_pose = Pose(centre, (np.sqrt(0.5), 0.0, np.sqrt(0.5), 0.0))
     cylinder = scene.arena.worldbody.add(

@@ -69,6 +69,10 @@ THUMB_OPP_MARGIN = 0.02  # rad
 #: the stiff position servos integrate stably at the 2 ms step (tests/test_hands.py steps every
 #: scene under random commands and fails on any instability warning).
 ARMATURE = 1e-4
+#: Offsets (m) of the grasp site from the palm face's centre: towards the fingertips (+y) and
+#: towards the thumb (+x). See the grasp site below for why.
+GRASP_SITE_DISTAL = 0.06
+GRASP_SITE_RADIAL = 0.02
 
 
 def _joint(name: str, lower: float, upper: float, effort: float, velocity: float, damping: float):
@@ -458,17 +462,21 @@ def _palm_surface_point() -> np.ndarray:
 
 
 def _camera_mount() -> Pose:
-    """A depth camera on a bracket over the dorsal wrist (seed 004 2.3.3: Castro et al. put the
-    sensor on the dorsal side), looking along the fingers and tilted 15 deg to the palmar side so
-    that the region ahead of the palm is in view. MuJoCo camera convention: looks along -z,
-    +y up in the image. Position 65 mm above the palm frame's origin on the dorsal side, 30 mm
-    towards the fingers: clear of the dorsum (the palm's dorsal face lies near z = -0.04 m).
+    """A depth camera on the radial (thumb) side of the wrist, level with the palm face, looking
+    out of the palm along the approach axis, tilted 20 deg towards the fingertips.
+
+    Seed 004 (2.3.3: Castro et al.) puts the sensor on the dorsal side; on the Mia a dorsal
+    camera looking along the fingers sees the object in none of the approach (measured: 0 of
+    the approach samples of 8 trajectories to a can had the object in a D415's view, because the
+    approach runs along the palm normal, 75 deg off such a camera's axis). Here the camera looks
+    along the approach, beside the palm (whose box ends at x = 0.036 m), clear of the thumb.
+    MuJoCo camera convention: looks along -z, +y (image up) towards the thumb's side (+x).
     """
-    tilt = np.deg2rad(15.0)
-    look = np.array([0.0, np.cos(tilt), np.sin(tilt)])
-    up = np.array([0.0, np.sin(tilt), -np.cos(tilt)])
+    tilt = np.deg2rad(20.0)
+    look = np.array([0.0, np.sin(tilt), np.cos(tilt)])
+    up = np.array([1.0, 0.0, 0.0])
     rotation = np.column_stack([np.cross(up, -look), up, -look])
-    return Pose((0.0, 0.03, -0.065), matrix_to_quat(rotation))
+    return Pose((0.045, 0.04, 0.005), matrix_to_quat(rotation))
 
 
 #: Preset grasps as motor targets (rad). Prensilia's firmware references are not public; these
@@ -545,9 +553,22 @@ def mia_right() -> HandSpec:
             SiteSpec("little_tip", "little_fle", Pose((-0.016595591, 0.064731956, -0.000363789))),
             SiteSpec("thumb_tip", "thumb_fle", Pose((0.015702197, 0.069963992, -0.00075978))),
         ),
-        # On the palmar face of the distal palm box, between thumb and fingers; +z out of the
-        # palm, +x towards the little finger (pointed down in an approach: thumb up).
-        grasp_site=SiteSpec("grasp_site", "palm", Pose(surface, (0.0, 0.0, 0.0, 1.0))),
+        # On the palmar plane at the height of the palm face, between thumb and fingers:
+        # 6 cm distal of the palm face's centre (over the proximal phalanges, so an object's
+        # surface there clears the open thumb, whose tip stands 77 mm off the palm at
+        # y = 0.104 m) and 2 cm towards the thumb (so the thumb and the fingers' forces on a
+        # cylinder balance about its centre instead of tilting it). Measured: close-at-goal on
+        # the catalog's cans succeeded in 12 of 16 episodes here against 7 at the palm face's
+        # centre line (tests/test_envs.py checks the rule-based baseline). +z out of the palm
+        # (the approach axis), +x towards the little finger (pointed down: thumb up).
+        grasp_site=SiteSpec(
+            "grasp_site",
+            "palm",
+            Pose(
+                (surface[0] + GRASP_SITE_RADIAL, surface[1] + GRASP_SITE_DISTAL, surface[2]),
+                (0.0, 0.0, 0.0, 1.0),
+            ),
+        ),
         mounts={"wrist_camera": Mount("palm", _camera_mount())},
         finger_links={
             "thumb": ("thumb_opp", "thumb_sensor", "thumb_fle"),

@@ -44,6 +44,14 @@ COLLISION_DEFAULTS = {
 }
 
 
+#: Physics options for grasping. Elliptic friction cones with impratio 10 are MuJoCo's advice
+#: against slip in grasps (MuJoCo documentation, "Computation: friction cones"): measured here,
+#: a free 66 mm cylinder squeezed by the Mia slid out of every tried grasp with the default
+#: pyramidal cone and impratio 1, and was held with these settings
+#: (tests/test_hands.py::test_free_cylinder_is_held_against_gravity).
+SOLVER_OPTIONS = {"integrator": "implicitfast", "cone": "elliptic", "impratio": "10"}
+
+
 def _fmt(values: object) -> str:
     """Format numbers for XML: shortest exact-enough representation, space separated."""
     arr = np.atleast_1d(np.asarray(values, dtype=float))
@@ -115,7 +123,7 @@ def build_xml(spec: HandSpec) -> HandMJCF:
     """
     root = ET.Element("mujoco", {"model": spec.name})
     ET.SubElement(root, "compiler", {"angle": "radian", "meshdir": "assets", "autolimits": "true"})
-    ET.SubElement(root, "option", {"timestep": _fmt(spec.timestep), "integrator": "implicitfast"})
+    ET.SubElement(root, "option", {"timestep": _fmt(spec.timestep), **SOLVER_OPTIONS})
 
     mimics: dict[str, list[str]] = {}
     for c in spec.couplings:

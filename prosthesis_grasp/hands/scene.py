@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import mujoco
 from dm_control import mjcf
 
-from prosthesis_grasp.hands.mjcf import build_mjcf
+from prosthesis_grasp.hands.mjcf import SOLVER_OPTIONS, build_mjcf
 from prosthesis_grasp.hands.spec import HandSpec
 from prosthesis_grasp.transforms import Pose
 
@@ -112,7 +112,9 @@ def hand_scene(
     arena = mjcf.RootElement(model=name)
     arena.compiler.angle = "radian"
     arena.option.timestep = spec.timestep
-    arena.option.integrator = "implicitfast"
+    # The arena owns the options (dm_control keeps the root's): the hand's grasp settings.
+    for key, value in SOLVER_OPTIONS.items():
+        setattr(arena.option, key, value)
     if floor:
         add_floor_and_light(arena)
     hand = build_mjcf(spec)

@@ -49,6 +49,9 @@ class TrajectoryConfig:
             assumption (the hand, 190 mm long, must clear the table).
         max_start_polar: largest angle (rad) between the start direction and the vertical;
             ``pi / 2`` keeps the whole half dome of seed 004 5.1.3.
+        aim_height: where on the object's height the dome is centred and the start-to-object
+            line aims, as a fraction of its bounding box's height (0 = bottom, 1 = top).
+            0.5 is the bounding-box centre (seed 004 5.1.4: the object's centre).
         surface_offset: distance (m) of the goal palm position from the mesh surface along the
             surface normal (seed 004 5.1.4, "a predefined offset"); 0.03 m is an assumption
             (about the Mia palm-to-fingertip depth when open, so the fingers can wrap).
@@ -91,6 +94,7 @@ class TrajectoryConfig:
     dome_radius: tuple[float, float] = (0.35, 0.55)
     min_start_height: float = 0.10
     max_start_polar: float = 1.5707963267948966
+    aim_height: float = 0.5
     surface_offset: float = 0.03
     n_control_range: tuple[int, int] = (1, 3)
     control_spread: float = 0.15
@@ -117,6 +121,7 @@ class TrajectoryConfig:
             raise ConfigError(f"dome_radius must be positive; got {self.dome_radius!r} m")
         check_range("min_start_height", self.min_start_height, 0.0, 10.0, unit="m")
         check_range("max_start_polar", self.max_start_polar, 0.0, 1.5707963267948966, unit="rad")
+        check_range("aim_height", self.aim_height, 0.0, 1.0)
         check_range("surface_offset", self.surface_offset, 0.0, 1.0, unit="m")
         n_lo, n_hi = self.n_control_range
         if int(n_lo) != n_lo or int(n_hi) != n_hi or not 0 <= n_lo <= n_hi:

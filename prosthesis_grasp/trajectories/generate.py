@@ -303,6 +303,8 @@ def sample_trajectory(
     gen = as_generator(rng)
     frame = Pose() if tool_frame is None else tool_frame
     center = object_center(mesh)
+    low, high = np.asarray(mesh.bounds, dtype=float)[:, 2]
+    center[2] = low + cfg.aim_height * (high - low)
     table = float(as_array("table height", table_height, ()))
     reason = ""
     for attempt in range(1, cfg.max_attempts + 1):

@@ -1,0 +1,186 @@
+"""Scripted baselines for the grasp environment; the learned policy must beat them.
+
+Each baseline has SB3's ``predict(obs, deterministic=True) -> (action, None)`` and works on one
+(unbatched) observation of :class:`~prosthesis_grasp.envs.MiaGraspEnv`. They see what the policy
+sees (the fused cloud and the task vector) plus the hand spec, never the simulator's state.
+
+- :class:`RuleBasedBaseline`, after Dosen et al. and Castro et al. (seed 004 2.3.3.2-3): segment
+  the object from the observed cloud (points far from the imagined hand), fit its size and shape
+  by principal axes, choose a preset from them (pinch for small, spherical for round, cylindrical
+  otherwise), and close when the object is within reach of the palm or the approach reaches its
+  goal.
+- :class:`CloseAtGoalBaseline`: keep the hand open and close the cylindrical grasp when the
+  approach reaches its goal (the user's timing, no vision).
+- :class:`RandomBaseline`: uniform random motor velocities (seeded).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from prosthesis_grasp._checks import check_choice
+from prosthesis_grasp.hands import HandSpec
+
+__all__ = [
+    "BASELINES",
+    "CloseAtGoalBaseline",
+    "RandomBaseline",
+    "RuleBasedBaseline",
+    "make_baseline",
+]
+
+#: Observed points within this distance (m) of an imagined hand point belong to the hand (the
+#: imagined cloud's 96 points lie about 2 cm apart on the hand's surface).
+HAND_MARGIN = 0.025
+#: Fewest object points needed to trust a shape estimate.
+MIN_OBJECT_POINTS = 20
+
+
+def _unwrapped(env: gym.Env) -> Any:
+    return env.unwrapped
+
+
+class _Scripted:
+    """Common part: motor targets -> normalised velocity actions at full speed."""
+
+    def __init__(self, env: gym.Env) -> None:
+        base = _unwrapped(env)
+        self.spec: HandSpec = base.spec_hand
+        self.dt = float(base.control_dt)
+        self.n_actions = int(env.action_space.shape[0])
+        self.low = np.array([m.range[0] for m in self.spec.motors])
+        self.high = np.array([m.range[1] for m in self.spec.motors])
+        self.speed = np.array([m.max_speed for m in self.spec.motors])
+
+    def _positions(self, obs: dict[str, NDArray]) -> NDArray[np.float64]:
+        n = len(self.low)
+        normalised = np.asarray(obs["proprio"][:n], dtype=float)
+        return self.low + (normalised + 1.0) * 0.5 * (self.high - self.low)
+
+    def _towards(self, obs: dict[str, NDArray], target: NDArray[np.float64]) -> NDArray[np.float32]:
+        move = (target - self._positions(obs)) / (self.speed * self.dt)
+        action = np.zeros(self.n_actions, dtype=np.float32)
+        action[: len(target)] = np.clip(move, -1.0, 1.0)
+        return action
+
+    def full_closure(self, preset: str) -> NDArray[np.float64]:
+        """Each motor driven to the end of its range in the preset's direction: on an object the
+        fingers stop at contact and press with the motors' torque limits."""
+        direction = np.sign([self.spec.preset(preset)[m] for m in self.spec.motor_names])
+        return np.where(direction > 0, self.high, np.where(direction < 0, self.low, 0.0))
+
+
+class CloseAtGoalBaseline(_Scripted):
+    """Open until the approach's goal, then close the cylindrical grasp fully."""
+
+    def __init__(self, env: gym.Env, preset: str = "cylindrical") -> None:
+        super().__init__(env)
+        self.target = self.full_closure(preset)
+        self.open = np.zeros(len(self.low))
+
+    def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
+        at_goal = float(obs["task"][1]) <= 0.0
+        return self._towards(obs, self.target if at_goal else self.open), None
+
+
+class RandomBaseline:
+    """Uniform random actions in the action space, from a seeded Generator."""
+
+    def __init__(self, env: gym.Env, seed: int = 0) -> None:
+        self.shape = env.action_space.shape
+        self.rng = np.random.default_rng(seed)
+
+    def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
+        return self.rng.uniform(-1.0, 1.0, self.shape).astype(np.float32), None
+
+
+class RuleBasedBaseline(_Scripted):
+    """Shape-and-size rules on the segmented cloud choose the grasp; proximity triggers it.
+
+    Args:
+        env: the environment (its hand spec and control rate are read).
+        reach: close when an object point lies within this distance (m) of the grasp site.
+        small: objects whose largest visible extent is under this (m) get a pinch.
+        round_ratio: a visible patch at least this wide for its length may be round ...
+        curved: ... and is, when its depth is at least this fraction of its width (spherical).
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        reach: float = 0.01,
+        small: float = 0.04,
+        round_ratio: float = 0.75,
+        curved: float = 0.25,
+    ) -> None:
+        super().__init__(env)
+        self.reach, self.small, self.round_ratio, self.curved = reach, small, round_ratio, curved
+        self.grasp_site = self.spec.grasp_site.pose.pos.copy()
+        self.closing: NDArray[np.float64] | None = None
+        self.preset = "cylindrical"
+        self.last_phase = 1.0
+
+    def classify(self, points: NDArray[np.float64]) -> str:
+        """The preset for an object's visible points (hand frame, m).
+
+        A wrist camera sees one side of an object: the two largest principal extents span the
+        visible patch, the smallest is its depth (how much it curves away). Small objects get a
+        pinch, round curved patches a spherical grasp, everything else a cylindrical one.
+        """
+        centred = points - points.mean(axis=0)
+        depth, width, length = 4.0 * np.sqrt(np.maximum(np.linalg.eigvalsh(np.cov(centred.T)), 0.0))
+        if length < self.small:
+            return "pinch"
+        if width >= self.round_ratio * length and depth >= self.curved * width:
+            return "spherical"
+        return "cylindrical"
+
+    def object_points(self, obs: dict[str, NDArray]) -> NDArray[np.float64]:
+        """Observed points farther than :data:`HAND_MARGIN` from every imagined hand point."""
+        cloud = np.asarray(obs["points"], dtype=float)
+        observed = cloud[cloud[:, 3] > 0.5, :3]
+        imagined = cloud[cloud[:, 4] > 0.5, :3]
+        if len(observed) == 0 or len(imagined) == 0:
+            return observed
+        gap = np.min(np.linalg.norm(observed[:, None, :] - imagined[None, :, :], axis=2), axis=1)
+        return observed[gap > HAND_MARGIN]
+
+    def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
+        phase = float(obs["task"][0])
+        if phase < self.last_phase - 0.5:
+            self.closing = None  # a new episode began
+        self.last_phase = phase
+        if self.closing is None:
+            points = self.object_points(obs)
+            near = bool(len(points)) and (
+                float(np.min(np.linalg.norm(points - self.grasp_site, axis=1))) < self.reach
+            )
+            if len(points) >= MIN_OBJECT_POINTS:
+                self.preset = self.classify(points)
+            if near or float(obs["task"][1]) <= 0.0:
+                self.closing = self.full_closure(self.preset)
+        target = self.closing if self.closing is not None else np.zeros(len(self.low))
+        return self._towards(obs, target), None
+
+
+#: Baselines by name: each a callable ``(env) -> baseline``.
+BASELINES: dict[str, Callable[[gym.Env], Any]] = {
+    "rule_based": RuleBasedBaseline,
+    "close_at_goal": CloseAtGoalBaseline,
+    "random": RandomBaseline,
+}
+
+
+def make_baseline(name: str, env: gym.Env) -> Any:
+    """A baseline by name (``rule_based``, ``close_at_goal``, ``random``).
+
+    Raises:
+        UnknownNameError: listing the baselines that exist.
+    """
+    check_choice("baseline", name, BASELINES)
+    return BASELINES[name](env)

@@ -23,6 +23,8 @@ COMMAND_MODULES = (
     "prosthesis_grasp.objects.cli",
     "prosthesis_grasp.trajectories.cli",
     "prosthesis_grasp.emg.cli",
+    "prosthesis_grasp.training.cli",
+    "prosthesis_grasp.hardware.cli",
 )
 
 

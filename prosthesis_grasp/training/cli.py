@@ -1,0 +1,225 @@
+"""The ``prosthesis-grasp train``, ``eval`` and ``robustness`` commands."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from prosthesis_grasp.errors import ConfigError, ProsthesisGraspError
+
+__all__ = ["main", "parse_overrides", "register"]
+
+_ENV_OPTIONS = ("camera", "obs_noise", "action_noise", "emg", "autonomy", "split_kind")
+
+
+def parse_overrides(items: list[str] | None) -> dict[str, Any]:
+    """Parse ``KEY=VALUE`` items (values read as YAML: ``n_envs=1``, ``env_kwargs={a: 1}``).
+
+    Raises:
+        ConfigError: an item has no ``=`` or its value is not valid YAML.
+    """
+    values: dict[str, Any] = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"override {item!r} is not of the form KEY=VALUE (e.g. n_envs=1)")
+        try:
+            values[key.strip()] = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"override {item!r}: the value is not valid YAML ({exc})") from exc
+    return values
+
+
+def _train(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.training.config import load_config
+    from prosthesis_grasp.training.train import train
+
+    overrides = parse_overrides(args.set)
+    if args.n_envs is not None:
+        overrides["n_envs"] = args.n_envs
+    if args.vec_env is not None:
+        overrides["vec_env"] = args.vec_env
+    config = load_config(args.config, env_id=args.env, overrides=overrides)
+    result = train(
+        config,
+        args.timesteps,
+        args.seed,
+        args.out,
+        resume=args.resume,
+        progress_bar=not args.no_progress_bar,
+        eval_episodes=args.eval_episodes,
+        argv=list(sys.argv),
+    )
+    print(
+        f"trained {result.timesteps} steps in {result.wall_time_s:.1f} s; run directory "
+        f"{result.run_dir}"
+    )
+    return 0
+
+
+def _env_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    return {name: getattr(args, name) for name in _ENV_OPTIONS if getattr(args, name) is not None}
+
+
+def _default_out(args: argparse.Namespace, command: str) -> Path:
+    if args.out is not None:
+        return args.out
+    if args.baseline is not None:
+        return Path("runs") / command / f"{args.baseline}_{args.split}"
+    if args.policy is not None and Path(args.policy).is_dir():
+        return Path(args.policy) / command / args.split
+    return Path("runs") / command / f"shipped_{args.split}"
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.training.evaluation import evaluate
+
+    out = _default_out(args, "eval")
+    result = evaluate(
+        out,
+        policy=args.policy,
+        baseline=args.baseline,
+        split=args.split,
+        episodes=args.episodes,
+        seeds=args.seeds,
+        base_seed=args.seed,
+        env_overrides=_env_overrides(args),
+        env_id=args.env_id,
+        verbose=args.verbose,
+    )
+    print((out / "eval.md").read_text(encoding="utf-8"))
+    print("wrote " + ", ".join(str(p) for p in result.files))
+    return 0
+
+
+def _robustness(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.training.robustness import robustness_sweep
+
+    out = _default_out(args, "robustness")
+    robustness_sweep(
+        out,
+        policy=args.policy,
+        baseline=args.baseline,
+        split=args.split,
+        episodes=args.episodes,
+        seeds=args.seeds,
+        base_seed=args.seed,
+        noise_levels=args.noise,
+        cameras=args.cameras,
+        verbose=args.verbose,
+    )
+    print((out / "robustness.md").read_text(encoding="utf-8"))
+    print(f"wrote {out}")
+    return 0
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated fractions (e.g. 0,0.02,0.05,0.1); got {text!r}"
+        ) from None
+
+
+def _names(text: str) -> list[str]:
+    return [v.strip() for v in text.split(",") if v.strip()]
+
+
+def _add_agent_options(parser: argparse.ArgumentParser) -> None:
+    who = parser.add_mutually_exclusive_group()
+    who.add_argument(
+        "--policy",
+        type=Path,
+        default=None,
+        help="run directory or model .zip (default: the shipped policy)",
+    )
+    who.add_argument(
+        "--baseline", default=None, help="a scripted baseline (rule_based, close_at_goal, random)"
+    )
+    parser.add_argument("--split", default="seen", help="seen or unseen objects (default seen)")
+    parser.add_argument("--episodes", type=int, default=20, help="episodes per seed")
+    parser.add_argument("--seeds", type=int, default=3, help="evaluation seeds")
+    parser.add_argument("--seed", type=int, default=0, help="base seed of the evaluation")
+    parser.add_argument("--out", type=Path, default=None, help="output folder")
+    parser.add_argument("--verbose", action="store_true", help="print each episode")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``train``, ``eval`` and ``robustness``."""
+    train = subparsers.add_parser("train", help="train PPO on fused point clouds")
+    train.add_argument(
+        "--config", default="mia_grasp", help="YAML config path or shipped name (mia_grasp)"
+    )
+    train.add_argument("--env", default=None, help="env id block of the config (if several)")
+    train.add_argument("--timesteps", type=int, required=True, help="total env steps")
+    train.add_argument("--seed", type=int, default=0, help="seed of PPO, torch and the envs")
+    train.add_argument("--n-envs", type=int, default=None, help="parallel envs (config default)")
+    train.add_argument(
+        "--vec-env", choices=("dummy", "subproc"), default=None, help="vectorised env kind"
+    )
+    train.add_argument("--out", type=Path, default=None, help="run directory (default runs/...)")
+    train.add_argument(
+        "--resume", type=Path, default=None, help="run directory or checkpoint .zip to resume"
+    )
+    train.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=None,
+        help="episodes of the final evaluation (config default; 0 skips it)",
+    )
+    train.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", help="override a config value (repeat)"
+    )
+    train.add_argument("--no-progress-bar", action="store_true", help="hide the progress bar")
+    train.set_defaults(handler=_train)
+
+    evaluate = subparsers.add_parser(
+        "eval", help="evaluate a policy or a baseline on seen / unseen objects"
+    )
+    _add_agent_options(evaluate)
+    evaluate.add_argument("--env-id", default=None, help="env id for a baseline")
+    evaluate.add_argument("--camera", default=None, help="camera preset (realsense_d415, ...)")
+    evaluate.add_argument("--obs-noise", type=float, default=None, help="observation noise (0-1)")
+    evaluate.add_argument("--action-noise", type=float, default=None, help="action noise (0-1)")
+    evaluate.add_argument("--emg", default=None, help="EMG trigger (simulated)")
+    evaluate.add_argument("--autonomy", default=None, help="autonomous or confirm")
+    evaluate.add_argument("--split-kind", default=None, help="instance or category split")
+    evaluate.set_defaults(handler=_eval)
+
+    sweep = subparsers.add_parser(
+        "robustness", help="success against observation / action noise and camera preset"
+    )
+    _add_agent_options(sweep)
+    sweep.add_argument(
+        "--noise", type=_floats, default=[0.0, 0.02, 0.05, 0.1], help="noise fractions"
+    )
+    sweep.add_argument(
+        "--cameras", type=_names, default=["realsense_d415", "picoflexx"], help="camera presets"
+    )
+    sweep.set_defaults(handler=_robustness)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``train``, ``eval``, ``robustness`` alone: ``python -m prosthesis_grasp.training.cli``.
+
+    Returns the exit code: 2 for a library error, with its message, as ``prosthesis-grasp`` does.
+    """
+    parser = argparse.ArgumentParser(prog="python -m prosthesis_grasp.training.cli")
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    register(subparsers)
+    args = parser.parse_args(argv)
+    try:
+        return int(args.handler(args) or 0)
+    except ProsthesisGraspError as exc:
+        print(f"prosthesis-grasp: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,42 @@
+# PPO on fused point clouds for the Mia grasp env (rl-baselines3-zoo style: keyed by env id).
+# Budget: the lead's long run (<= 3 h on 2 CPU cores); `prosthesis-grasp train --config mia_grasp
+# --timesteps T --seed S`. Sources of the choices are in the comments.
+prosthesis_grasp/MiaGrasp-v0:
+  env_kwargs:
+    split: seen
+    # DexPoint (Qin et al., CoRL 2022): 512 observed + 96 imagined points.
+    n_points: 512
+    n_imagined: 96
+    control_hz: 20.0
+  # Two cores: one env process per core.
+  n_envs: 2
+  vec_env: subproc
+  normalize: true
+  # Points stay raw (the extractor reads the label channel); proprio is already in [-1, 1] but
+  # the task vector holds a time to goal in s.
+  norm_obs_keys: [proprio, task]
+  norm_reward: true
+  clip_obs: 10.0
+  # 2 x 1024 = 2048 steps per rollout, about 20 episodes of 80-120 steps.
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 5
+  learning_rate: 3.0e-4
+  # Horizon of about 100 control steps: gamma 0.99 (effective horizon 100 steps, 5 s at 20 Hz).
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  target_kl: 0.05
+  log_std_init: -0.5
+  net_arch_pi: [256, 128]
+  net_arch_vf: [256, 128]
+  # DexPoint's per-point MLP 3-64-256, here with 5 input channels.
+  point_hidden: [64, 256]
+  state_hidden: [64, 64]
+  checkpoint_freq: 50000
+  eval_episodes: 20
+  eval_seeds: 1
+  torch_threads: 1

@@ -1,0 +1,292 @@
+"""PPO training runs with the PointNet extractor: run directories, checkpoints, resuming.
+
+A run directory holds::
+
+    config.yaml        the config it ran with (keyed by env id, so `train --config` re-runs it)
+    args.json          the step budget, seed, vectorisation, command line, library versions
+    git.json           the commit of the code (and whether tracked files differed from it)
+    model.zip          the final PPO model
+    vecnormalize.pkl   the observation / reward normalisation statistics (when used)
+    checkpoints/       rl_model_<N>_steps.zip (+ rl_model_vecnormalize_<N>_steps.pkl)
+    monitor/           <i>.monitor.csv episode logs of each env (return, length, outcome)
+    tb/                TensorBoard logs
+    learning_curve.png episode return and success rate against env steps
+    train.json         steps done, wall time (s), steps per second
+    eval/seen/         the evaluation at the end of training (see ``evaluation.evaluate``)
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+import time
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.policies.loading import MODEL_FILE, NORM_FILE, PolicyNotFoundError
+from prosthesis_grasp.training.config import TrainConfig, load_config
+from prosthesis_grasp.training.provenance import git_info, library_versions
+from prosthesis_grasp.training.vec import make_vec_env
+
+__all__ = ["RUN_FILES", "TrainResult", "build_model", "new_run_dir", "train"]
+
+#: Files every finished run directory holds.
+RUN_FILES = ("config.yaml", "args.json", "git.json", MODEL_FILE, "train.json")
+
+_CHECKPOINT = re.compile(r"^rl_model_(?P<steps>\d+)_steps\.zip$")
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """A finished run.
+
+    Attributes:
+        run_dir: the run directory.
+        timesteps: env steps the model has been trained for in total.
+        wall_time_s: s spent in this call's training (not counting evaluation).
+    """
+
+    run_dir: Path
+    timesteps: int
+    wall_time_s: float
+
+
+def new_run_dir(root: Path, config: TrainConfig, seed: int) -> Path:
+    """Return a fresh folder name ``<root>/<env>_s<seed>_<UTC time>`` (not created)."""
+    env = re.sub(r"[^A-Za-z0-9]+", "_", config.env_id.split("/")[-1]).strip("_").lower()
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    path = root / f"{env}_s{seed}_{stamp}"
+    suffix = 1
+    while path.exists():
+        suffix += 1
+        path = root / f"{env}_s{seed}_{stamp}_{suffix}"
+    return path
+
+
+def build_model(config: TrainConfig, venv: Any, seed: int, tensorboard_log: Path | None) -> Any:
+    """Return a new ``PPO`` with the PointNet extractor and the config's hyperparameters."""
+    from stable_baselines3 import PPO
+
+    from prosthesis_grasp.policies.pointnet import PointNetExtractor
+
+    policy_kwargs = {
+        "features_extractor_class": PointNetExtractor,
+        "features_extractor_kwargs": {
+            "point_hidden": list(config.point_hidden),
+            "state_hidden": list(config.state_hidden),
+        },
+        "net_arch": {"pi": list(config.net_arch_pi), "vf": list(config.net_arch_vf)},
+        "log_std_init": config.log_std_init,
+    }
+    return PPO(
+        "MultiInputPolicy",
+        venv,
+        learning_rate=config.learning_rate,
+        n_steps=config.n_steps,
+        batch_size=config.batch_size,
+        n_epochs=config.n_epochs,
+        gamma=config.gamma,
+        gae_lambda=config.gae_lambda,
+        clip_range=config.clip_range,
+        ent_coef=config.ent_coef,
+        vf_coef=config.vf_coef,
+        max_grad_norm=config.max_grad_norm,
+        target_kl=config.target_kl,
+        policy_kwargs=policy_kwargs,
+        tensorboard_log=None if tensorboard_log is None else str(tensorboard_log),
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )
+
+
+def _resume_point(resume: Path) -> tuple[Path, Path, Path | None]:
+    """Return (run dir, model file, normalisation file or None) to resume from."""
+    if resume.is_dir():
+        checkpoints = sorted(
+            (int(m["steps"]), p)
+            for p in (resume / "checkpoints").glob("rl_model_*_steps.zip")
+            if (m := _CHECKPOINT.match(p.name))
+        )
+        if not checkpoints:
+            raise PolicyNotFoundError(
+                f"cannot resume {str(resume)!r}: it holds no checkpoints/rl_model_<N>_steps.zip"
+            )
+        resume = checkpoints[-1][1]
+    match = _CHECKPOINT.match(resume.name)
+    if not resume.is_file() or match is None or resume.parent.name != "checkpoints":
+        raise PolicyNotFoundError(
+            f"cannot resume from {str(resume)!r}; give a run directory or one of its "
+            "checkpoints/rl_model_<N>_steps.zip"
+        )
+    norm = resume.with_name(f"rl_model_vecnormalize_{match['steps']}_steps.pkl")
+    return resume.parent.parent, resume, norm if norm.is_file() else None
+
+
+def _write_json(path: Path, data: Any) -> None:
+    path.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+
+
+def train(
+    config: TrainConfig,
+    timesteps: int,
+    seed: int,
+    out: Path | None = None,
+    *,
+    resume: Path | None = None,
+    progress_bar: bool = False,
+    eval_episodes: int | None = None,
+    runs_root: Path = Path("runs"),
+    argv: list[str] | None = None,
+) -> TrainResult:
+    """Train PPO for ``timesteps`` env steps in total and fill a run directory.
+
+    Args:
+        config: the run's config (``n_envs``, ``vec_env`` and the rest).
+        timesteps: total env steps (summed over envs); PPO rounds up to whole rollouts of
+            ``n_steps * n_envs``. When resuming, the total including the steps already done.
+        seed: seeds PPO, torch and the envs (env ``i`` gets ``seed + i``).
+        out: the run directory (must not exist or be empty); default a new one in ``runs_root``.
+        resume: a run directory (its latest checkpoint) or a checkpoint ``.zip``; the run
+            continues in that checkpoint's run directory and ``config`` must equal its config.
+        progress_bar: show SB3's progress bar.
+        eval_episodes: episodes per seed of the final evaluation on seen objects (default:
+            ``config.eval_episodes``; 0 skips it).
+        runs_root: where a default run directory goes.
+        argv: the command line to record (default ``sys.argv``).
+
+    Raises:
+        ConfigError: bad step count, a non-empty ``out``, or a config that differs from the
+            resumed run's.
+        PolicyNotFoundError: nothing to resume from.
+    """
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import CheckpointCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    if isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1:
+        raise ConfigError(f"timesteps must be a positive integer; got {timesteps!r}")
+    torch.set_num_threads(config.torch_threads)
+    checkpoint = norm_checkpoint = None
+    if resume is not None:
+        run_dir, checkpoint, norm_checkpoint = _resume_point(Path(resume))
+        previous = load_config(run_dir / "config.yaml")
+        if previous != config:
+            raise ConfigError(
+                f"the config differs from that of the run being resumed ({run_dir}); resume "
+                f"with `--config {run_dir / 'config.yaml'}`"
+            )
+    else:
+        run_dir = Path(out) if out is not None else new_run_dir(runs_root, config, seed)
+        if run_dir.exists() and any(run_dir.iterdir()):
+            raise ConfigError(
+                f"run directory {str(run_dir)!r} exists and is not empty; give a new --out or "
+                "--resume it"
+            )
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / "config.yaml").write_text(
+            yaml.safe_dump({config.env_id: config.to_dict()}, sort_keys=False), encoding="utf-8"
+        )
+    args = {
+        "timesteps": timesteps,
+        "seed": seed,
+        "n_envs": config.n_envs,
+        "vec_env": config.vec_env,
+        "resume": None if checkpoint is None else str(checkpoint),
+        "argv": list(sys.argv if argv is None else argv),
+        "versions": library_versions(),
+    }
+    _write_json(run_dir / ("args.json" if checkpoint is None else "args_resume.json"), args)
+    _write_json(run_dir / "git.json", git_info())
+
+    venv = make_vec_env(
+        config.env_id,
+        config.env_kwargs,
+        config.n_envs,
+        config.vec_env,
+        run_dir / "monitor",
+        append=checkpoint is not None,
+    )
+    try:
+        if config.normalize:
+            if norm_checkpoint is not None:
+                venv = VecNormalize.load(str(norm_checkpoint), venv)
+                venv.training = True
+            else:
+                venv = VecNormalize(
+                    venv,
+                    norm_obs=bool(config.norm_obs_keys),
+                    norm_reward=config.norm_reward,
+                    norm_obs_keys=list(config.norm_obs_keys) or None,
+                    clip_obs=config.clip_obs,
+                    gamma=config.gamma,
+                )
+        if checkpoint is not None:
+            model = PPO.load(
+                checkpoint, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb")
+            )
+        else:
+            model = build_model(config, venv, seed, run_dir / "tb")
+        remaining = timesteps - int(model.num_timesteps)
+        if remaining < 1:
+            raise ConfigError(
+                f"the checkpoint {checkpoint} already holds {model.num_timesteps} steps; "
+                f"give --timesteps above that (got {timesteps})"
+            )
+        callback = CheckpointCallback(
+            save_freq=max(config.checkpoint_freq // config.n_envs, 1),
+            save_path=str(run_dir / "checkpoints"),
+            name_prefix="rl_model",
+            save_vecnormalize=config.normalize,
+        )
+        start = time.perf_counter()
+        model.learn(
+            total_timesteps=remaining,
+            callback=callback,
+            progress_bar=progress_bar,
+            tb_log_name="PPO",
+            reset_num_timesteps=checkpoint is None,
+        )
+        wall = time.perf_counter() - start
+        model.save(run_dir / MODEL_FILE)
+        if config.normalize:
+            venv.save(str(run_dir / NORM_FILE))
+    finally:
+        venv.close()
+    done = int(model.num_timesteps)
+    previous_wall = 0.0
+    if checkpoint is not None and (run_dir / "train.json").is_file():
+        previous_wall = float(json.loads((run_dir / "train.json").read_text())["wall_time_s"])
+    _write_json(
+        run_dir / "train.json",
+        {
+            "timesteps": done,
+            "wall_time_s": previous_wall + wall,
+            "steps_per_s_this_call": (done - (timesteps - remaining)) / wall if wall else None,
+            "seed": seed,
+        },
+    )
+    from prosthesis_grasp.training.report import plot_learning_curve
+
+    if any((run_dir / "monitor").glob("*.monitor.csv")):
+        plot_learning_curve(run_dir / "monitor", run_dir / "learning_curve.png")
+    n_eval = config.eval_episodes if eval_episodes is None else eval_episodes
+    if n_eval > 0:
+        from prosthesis_grasp.training.evaluation import evaluate
+
+        evaluate(
+            run_dir / "eval" / "seen",
+            policy=run_dir,
+            split="seen",
+            episodes=n_eval,
+            seeds=config.eval_seeds,
+            base_seed=seed,
+        )
+    return TrainResult(run_dir=run_dir, timesteps=done, wall_time_s=wall)

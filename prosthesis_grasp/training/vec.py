@@ -1,0 +1,107 @@
+"""Building single and vectorised environments for training and evaluation (Dummy / Subproc)."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+
+from prosthesis_grasp._checks import check_choice
+from prosthesis_grasp.training.config import VEC_ENVS
+
+__all__ = ["MONITOR_KEYWORDS", "EnvFactory", "make_single_env", "make_vec_env"]
+
+#: Keys of the final step's ``info`` that the Monitor wrapper logs per episode.
+MONITOR_KEYWORDS = ("is_success", "outcome")
+
+
+def make_single_env(env_id: str, env_kwargs: Mapping[str, Any] | None = None) -> gym.Env:
+    """Return ``gymnasium.make(env_id, **env_kwargs)``, importing the package's envs first.
+
+    Ids in the ``prosthesis_grasp/`` namespace are registered by
+    ``prosthesis_grasp.envs.register_envs`` (idempotent);
+    ``module:Id`` ids import ``module`` (gymnasium's own rule).
+
+    Raises:
+        UnknownNameError: the id is not registered (lists the registered ids of its namespace).
+    """
+    if env_id.startswith("prosthesis_grasp/"):
+        envs = importlib.import_module("prosthesis_grasp.envs")
+        envs.register_envs()
+        namespace = "prosthesis_grasp/"
+        registered = [k for k in gym.registry if k.startswith(namespace)]
+        if env_id not in gym.registry:
+            check_choice("env id", env_id, registered)
+    return gym.make(env_id, **dict(env_kwargs or {}))
+
+
+@dataclass(frozen=True)
+class EnvFactory:
+    """A picklable ``() -> env`` for one worker of a vectorised env.
+
+    Attributes:
+        env_id: gymnasium id.
+        env_kwargs: the env's keyword arguments.
+        monitor_file: where the Monitor wrapper writes the episode log (``None``: no file, but
+            episode statistics are still recorded).
+        append: append to an existing episode log (resuming) instead of replacing it.
+    """
+
+    env_id: str
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    monitor_file: str | None = None
+    append: bool = False
+
+    def __call__(self) -> gym.Env:
+        from stable_baselines3.common.monitor import Monitor
+
+        env = make_single_env(self.env_id, self.env_kwargs)
+        return Monitor(
+            env,
+            filename=self.monitor_file,
+            info_keywords=MONITOR_KEYWORDS,
+            override_existing=not self.append,
+        )
+
+
+def make_vec_env(
+    env_id: str,
+    env_kwargs: Mapping[str, Any] | None,
+    n_envs: int,
+    kind: str = "dummy",
+    monitor_dir: Path | None = None,
+    *,
+    append: bool = False,
+) -> Any:
+    """Return a ``DummyVecEnv`` or ``SubprocVecEnv`` of ``n_envs`` Monitor-wrapped envs.
+
+    Seeding is left to the caller (``VecEnv.seed(seed)`` seeds env ``i`` with ``seed + i`` at
+    the next reset; SB3's algorithms do this from their ``seed``).
+
+    Args:
+        env_id: gymnasium id.
+        env_kwargs: the env's keyword arguments.
+        n_envs: number of envs.
+        kind: ``dummy`` or ``subproc``.
+        monitor_dir: folder for the ``<i>.monitor.csv`` episode logs (``None``: none written).
+        append: append to existing episode logs (when resuming a run).
+
+    Raises:
+        UnknownNameError: ``kind`` is not one of :data:`VEC_ENVS`.
+    """
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    check_choice("vec_env kind", kind, VEC_ENVS)
+    factories: list[Callable[[], gym.Env]] = []
+    if monitor_dir is not None:
+        Path(monitor_dir).mkdir(parents=True, exist_ok=True)
+    for rank in range(n_envs):
+        monitor_file = None if monitor_dir is None else str(Path(monitor_dir) / str(rank))
+        factories.append(EnvFactory(env_id, dict(env_kwargs or {}), monitor_file, append))
+    if kind == "subproc":
+        return SubprocVecEnv(factories)
+    return DummyVecEnv(factories)

@@ -1,0 +1,291 @@
+"""End-to-end tests of training and evaluation on the real grasp env (prosthesis_grasp/MiaGrasp-v0).
+
+One 2,000-step run in a subprocess (module fixture) feeds the run-directory, reload and
+evaluation tests.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from prosthesis_grasp.errors import ConfigError, UnknownNameError
+from prosthesis_grasp.policies import loading
+from prosthesis_grasp.policies.loading import PolicyNotFoundError, load_policy
+from prosthesis_grasp.training.cli import main as cli_main
+from prosthesis_grasp.training.config import load_config
+from prosthesis_grasp.training.evaluate import episode_seeds, make_baseline
+from prosthesis_grasp.training.evaluation import evaluate
+from prosthesis_grasp.training.provenance import REPO_ROOT
+from prosthesis_grasp.training.report import EVAL_FILES
+from prosthesis_grasp.training.robustness import robustness_sweep
+from prosthesis_grasp.training.train import RUN_FILES, build_model, train
+from prosthesis_grasp.training.vec import make_single_env, make_vec_env
+
+TIMESTEPS = 2000
+# Small rollouts so that 2,000 steps hold several updates and two checkpoints.
+SMALL = ["n_steps=250", "batch_size=125", "n_epochs=2", "checkpoint_freq=1000"]
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("train") / "run"
+    command = [
+        sys.executable,
+        "-m",
+        "prosthesis_grasp.training.cli",
+        "train",
+        "--config",
+        "mia_grasp",
+        "--timesteps",
+        str(TIMESTEPS),
+        "--seed",
+        "3",
+        "--n-envs",
+        "2",
+        "--vec-env",
+        "subproc",
+        "--out",
+        str(out),
+        "--eval-episodes",
+        "1",
+        *[arg for item in SMALL for arg in ("--set", item)],
+    ]
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    done = subprocess.run(command, capture_output=True, text=True, timeout=300, env=env)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert f"trained {TIMESTEPS} steps" in done.stdout
+    return out
+
+
+@pytest.mark.slow
+def test_training_run_writes_complete_run_directory(run_dir: Path) -> None:
+    for name in RUN_FILES:
+        assert (run_dir / name).is_file(), name
+    assert (run_dir / "vecnormalize.pkl").is_file()
+    assert (run_dir / "learning_curve.png").stat().st_size > 0
+    checkpoints = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
+    assert checkpoints == [
+        "rl_model_1000_steps.zip",
+        "rl_model_2000_steps.zip",
+        "rl_model_vecnormalize_1000_steps.pkl",
+        "rl_model_vecnormalize_2000_steps.pkl",
+    ]
+    assert list((run_dir / "tb").glob("PPO_*/events.out.tfevents.*"))
+    monitors = sorted((run_dir / "monitor").glob("*.monitor.csv"))
+    assert [p.name for p in monitors] == ["0.monitor.csv", "1.monitor.csv"]
+    rows = sum(len(p.read_text().splitlines()) - 2 for p in monitors)
+    assert rows >= 2  # 2,000 steps of ~100-step episodes end several episodes
+    for name in EVAL_FILES:
+        assert (run_dir / "eval" / "seen" / name).is_file(), name
+    # The saved config re-runs the same thing, and the run records what ran.
+    config = load_config(run_dir / "config.yaml")
+    assert config == load_config(
+        "mia_grasp",
+        overrides={"n_steps": 250, "batch_size": 125, "n_epochs": 2, "checkpoint_freq": 1000},
+    )
+    args = json.loads((run_dir / "args.json").read_text())
+    assert (args["timesteps"], args["seed"], args["n_envs"], args["vec_env"]) == (
+        TIMESTEPS,
+        3,
+        2,
+        "subproc",
+    )
+    assert args["versions"]["stable_baselines3"]
+    summary = json.loads((run_dir / "train.json").read_text())
+    assert summary["timesteps"] == TIMESTEPS
+    head = subprocess.run(
+        ["git", "-C", str(REPO_ROOT), "rev-parse", "HEAD"], capture_output=True, text=True
+    )
+    assert json.loads((run_dir / "git.json").read_text())["commit"] == head.stdout.strip()
+
+
+@pytest.mark.slow
+def test_checkpoint_loads_with_its_statistics(run_dir: Path) -> None:
+    final = load_policy(run_dir)
+    again = load_policy(run_dir)
+    # The 2,000-step checkpoint is written while the last rollout ends, before its update.
+    checkpoint = load_policy(run_dir / "checkpoints" / "rl_model_2000_steps.zip")
+    assert checkpoint.model.num_timesteps == final.model.num_timesteps == TIMESTEPS
+    config = load_config(run_dir / "config.yaml")
+    env = make_single_env(config.env_id, config.env_kwargs)
+    obs, _ = env.reset(seed=11)
+    env.close()
+    np.testing.assert_array_equal(final.predict(obs)[0], again.predict(obs)[0])
+    for key in config.norm_obs_keys:
+        np.testing.assert_array_equal(
+            final.normalizer.obs_rms[key].var, checkpoint.normalizer.obs_rms[key].var
+        )
+
+
+@pytest.mark.slow
+def test_saved_and_reloaded_policy_gives_identical_actions(tmp_path: Path) -> None:
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    config = load_config("mia_grasp", overrides={"n_envs": 1, "n_steps": 64, "batch_size": 32})
+    venv = VecNormalize(
+        make_vec_env(config.env_id, config.env_kwargs, 1, "dummy"),
+        norm_obs_keys=list(config.norm_obs_keys),
+    )
+    model = build_model(config, venv, seed=5, tensorboard_log=None)
+    model.learn(64)  # one update: weights and normalisation statistics move off their init
+    observations = []
+    venv.reset()
+    for _ in range(5):
+        venv.step(np.zeros((1, 3), np.float32))
+        observations.append({k: v[0] for k, v in venv.get_original_obs().items()})
+    before = [model.predict(venv.normalize_obs(o), deterministic=True)[0] for o in observations]
+    means = {key: venv.obs_rms[key].mean.copy() for key in config.norm_obs_keys}
+    model.save(tmp_path / "model.zip")
+    venv.save(str(tmp_path / "vecnormalize.pkl"))
+    (tmp_path / "config.yaml").write_text(
+        json.dumps({config.env_id: config.to_dict()}), encoding="utf-8"
+    )
+    venv.close()
+    reloaded = load_policy(tmp_path)
+    after = [reloaded.predict(o)[0] for o in observations]
+    for a, b in zip(before, after, strict=True):
+        np.testing.assert_array_equal(a, b)
+    # The saved observation statistics come back and are applied.
+    for key in config.norm_obs_keys:
+        np.testing.assert_array_equal(reloaded.normalizer.obs_rms[key].mean, means[key])
+    raw = observations[0]
+    normalised = reloaded.normalize(raw)
+    assert not np.array_equal(normalised["task"], raw["task"])
+    np.testing.assert_array_equal(normalised["points"], raw["points"])
+    for p_before, p_after in zip(
+        model.policy.state_dict().values(), reloaded.model.policy.state_dict().values(), strict=True
+    ):
+        assert torch.equal(p_before, p_after)
+
+
+@pytest.mark.slow
+def test_evaluation_is_deterministic_and_writes_every_output(run_dir: Path, tmp_path: Path) -> None:
+    results = [
+        evaluate(tmp_path / name, policy=run_dir, split="unseen", episodes=2, seeds=2, base_seed=9)
+        for name in ("a", "b")
+    ]
+    for name in (*EVAL_FILES, "learning_curve.png"):
+        assert (tmp_path / "a" / name).stat().st_size > 0, name
+    assert (tmp_path / "a" / "eval.json").read_text() == (tmp_path / "b" / "eval.json").read_text()
+    assert (tmp_path / "a" / "episodes.csv").read_bytes() == (
+        tmp_path / "b" / "episodes.csv"
+    ).read_bytes()
+    summary = results[0].summary
+    assert summary["episodes"] == 4
+    assert summary["success"]["mean"] == pytest.approx(np.mean(summary["success"]["per_seed"]))
+    assert sum(summary["outcomes"].values()) == pytest.approx(1.0)
+    assert sum(row["episodes"] for row in summary["per_object"].values()) == 4
+    assert results[0].meta["env_kwargs"]["split"] == "unseen"
+    # Another base seed evaluates other episodes.
+    assert [r.reset_seed for r in results[0].records] == [
+        *episode_seeds(9, 0, 2),
+        *episode_seeds(9, 1, 2),
+    ]
+    assert episode_seeds(10, 0, 2) != episode_seeds(9, 0, 2)
+
+
+@pytest.mark.slow
+def test_robustness_sweep_writes_outputs(run_dir: Path, tmp_path: Path) -> None:
+    results = robustness_sweep(
+        tmp_path, policy=run_dir, episodes=1, seeds=1, noise_levels=(0.05,), cameras=("picoflexx",)
+    )
+    assert list(results) == ["nominal", "obs_noise=0.05", "action_noise=0.05", "camera=picoflexx"]
+    assert results["camera=picoflexx"].meta["env_kwargs"]["camera"] == "picoflexx"
+    assert results["obs_noise=0.05"].meta["env_kwargs"]["obs_noise"] == 0.05
+    for name in ("robustness.json", "robustness.csv", "robustness.md", "robustness.png"):
+        assert (tmp_path / name).is_file(), name
+    assert (tmp_path / "obs_noise_0.05" / "eval.json").is_file()
+    rows = json.loads((tmp_path / "robustness.json").read_text())["conditions"]
+    assert [row["condition"] for row in rows] == list(results)
+
+
+@pytest.mark.slow
+def test_resume_continues_from_checkpoint(tmp_path: Path) -> None:
+    config = load_config(
+        "mia_grasp",
+        overrides={
+            "n_envs": 1,
+            "vec_env": "dummy",
+            "n_steps": 100,
+            "batch_size": 50,
+            "n_epochs": 1,
+            "checkpoint_freq": 100,
+            "eval_episodes": 0,
+        },
+    )
+    first = train(config, 200, seed=1, out=tmp_path / "run")
+    assert first.timesteps == 200
+    resumed = train(config, 300, seed=1, resume=tmp_path / "run")
+    assert resumed.run_dir == tmp_path / "run"
+    assert resumed.timesteps == 300
+    assert (tmp_path / "run" / "checkpoints" / "rl_model_300_steps.zip").is_file()
+    assert (tmp_path / "run" / "args_resume.json").is_file()
+    with pytest.raises(ConfigError, match="already holds 300 steps; give --timesteps above"):
+        train(config, 300, seed=1, resume=tmp_path / "run")
+    with pytest.raises(ConfigError, match="differs from that of the run being resumed"):
+        train(config.replace(n_epochs=2), 400, seed=1, resume=tmp_path / "run")
+    with pytest.raises(ConfigError, match="exists and is not empty"):
+        train(config, 200, seed=1, out=tmp_path / "run")
+
+
+def test_resume_needs_a_checkpoint(tmp_path: Path) -> None:
+    config = load_config("mia_grasp")
+    with pytest.raises(PolicyNotFoundError, match=r"holds no checkpoints/rl_model_<N>_steps\.zip"):
+        train(config, 100, seed=0, resume=tmp_path)
+
+
+def test_no_shipped_policy_is_a_clear_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(loading, "SHIPPED_DIR", tmp_path / "shipped")
+    with pytest.raises(
+        PolicyNotFoundError,
+        match=r"no shipped policy: .* \(none has been trained and shipped yet\)",
+    ):
+        load_policy(None)
+    assert cli_main(["eval", "--episodes", "1", "--out", str(tmp_path / "out")]) == 2
+    assert "error: no shipped policy" in capsys.readouterr().err
+
+
+def test_policy_not_found(tmp_path: Path) -> None:
+    with pytest.raises(PolicyNotFoundError, match=r"holds no model\.zip"):
+        load_policy(tmp_path)
+
+
+def test_policy_and_baseline_are_exclusive(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match="give a policy or a baseline, not both"):
+        evaluate(tmp_path, policy=tmp_path, baseline="random")
+
+
+def test_unknown_split(tmp_path: Path) -> None:
+    with pytest.raises(UnknownNameError, match="no split 'train'; splits are: seen, unseen"):
+        evaluate(tmp_path, baseline="random", split="train")
+
+
+def test_unknown_baseline() -> None:
+    with pytest.raises(UnknownNameError, match="no baseline 'nope'"):
+        make_baseline("nope", None)
+
+
+def test_unknown_env_id() -> None:
+    with pytest.raises(UnknownNameError, match="no env id 'prosthesis_grasp/Nope-v0'"):
+        make_single_env("prosthesis_grasp/Nope-v0")
+
+
+@pytest.mark.slow
+def test_eval_command_prints_the_table(
+    run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["eval", "--policy", str(run_dir), "--split", "seen", "--episodes", "1", "--seeds", "1"]
+    assert cli_main([*argv, "--out", str(tmp_path), "--camera", "picoflexx"]) == 0
+    out = capsys.readouterr().out
+    assert "| policy | split | success (mean +/- std over seeds) |" in out
+    assert json.loads((tmp_path / "eval.json").read_text())["env_kwargs"]["camera"] == "picoflexx"

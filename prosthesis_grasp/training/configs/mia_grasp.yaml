@@ -4,9 +4,13 @@
 prosthesis_grasp/MiaGrasp-v0:
   env_kwargs:
     split: seen
-    # DexPoint (Qin et al., CoRL 2022): 512 observed + 96 imagined points.
-    n_points: 512
-    n_imagined: 96
+    # DexPoint (Qin et al., CoRL 2022) used 512 observed + 96 imagined points; half of that
+    # here, for the budget: measured on this machine, one PPO minibatch of 256 through the
+    # PointNet took 0.93 s forward + backward at 608 points and (64, 256) channels, so the
+    # updates held training at 45 env steps/s. 256 + 64 points and (64, 128) channels cut it
+    # to a fraction of that.
+    n_points: 256
+    n_imagined: 64
     control_hz: 20.0
   # Two cores: one env process per core.
   n_envs: 2
@@ -20,7 +24,7 @@ prosthesis_grasp/MiaGrasp-v0:
   # 2 x 1024 = 2048 steps per rollout, about 20 episodes of 80-120 steps.
   n_steps: 1024
   batch_size: 256
-  n_epochs: 5
+  n_epochs: 3
   learning_rate: 3.0e-4
   # Horizon of about 100 control steps: gamma 0.99 (effective horizon 100 steps, 5 s at 20 Hz).
   gamma: 0.99
@@ -33,8 +37,8 @@ prosthesis_grasp/MiaGrasp-v0:
   log_std_init: -0.5
   net_arch_pi: [256, 128]
   net_arch_vf: [256, 128]
-  # DexPoint's per-point MLP 3-64-256, here with 5 input channels.
-  point_hidden: [64, 256]
+  # DexPoint's per-point MLP was 3-64-256; 5-64-128 here for the budget (see n_points).
+  point_hidden: [64, 128]
   state_hidden: [64, 64]
   checkpoint_freq: 50000
   eval_episodes: 20

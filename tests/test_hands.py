@@ -414,12 +414,16 @@ def test_cli_hands_show(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["hands", "show", "nope"]) == 2
 
 
-def test_demo_writes_preset_picture(tmp_path: Path) -> None:
+def test_demo_writes_report_video_and_picture(tmp_path: Path) -> None:
     from prosthesis_grasp.demo import run_demo
 
-    (picture,) = run_demo(tmp_path)
+    picture, report, video = run_demo(tmp_path, episodes=1, seeds=1, video=True)
     assert picture.stat().st_size > 10_000
     import matplotlib.image
 
     image = matplotlib.image.imread(picture)
     assert image.std() > 0.05  # a real picture, not a blank canvas
+    text = report.read_text()
+    assert "| rule_based | seen | 1 |" in text and "| close_at_goal | unseen | 1 |" in text
+    assert video.suffix == ".gif" and video.stat().st_size > 10_000
+    assert (tmp_path / "rule_based" / "seen" / "eval.json").is_file()

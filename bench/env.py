@@ -1,0 +1,123 @@
+"""Speed of the grasp environment against the unavoidable work of a step, in one process.
+
+Measures, single process, one core (torch not involved):
+
+- env steps per second with the default observation, driven by a fixed zero action;
+- the unavoidable work of one step measured in the same run on the same compiled scene: the
+  physics substeps (``mj_step`` x substeps) plus one bare depth render of the policy's size by
+  the same backend; the ratio env step / unavoidable work (target <= 1.5);
+- reset time once the object's scene is cached (target < 5 ms), and the first (compiling) reset;
+- the scripted baselines' success on the seen and unseen splits (``--episodes`` each).
+
+Run: ``MUJOCO_GL=egl .venv/bin/python bench/env.py [--steps 2000] [--episodes 20]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco
+import numpy as np
+
+from prosthesis_grasp.envs import MiaGraspEnv
+from prosthesis_grasp.policies.baselines import make_baseline
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def step_figures(steps: int) -> dict[str, float]:
+    env = MiaGraspEnv(objects=["can_00"], randomization=None)
+    env.reset(seed=0)
+    zero = np.zeros(3, dtype=np.float32)
+    # Env steps: restart episodes as they end, time the steps only.
+    step_times = []
+    while len(step_times) < steps:
+        start = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(zero)
+        step_times.append(time.perf_counter() - start)
+        if terminated or truncated:
+            env.reset(seed=len(step_times))
+    env_step = float(np.median(step_times))
+
+    # Unavoidable work on the same scene: the substeps and one bare depth render.
+    model, data = env.model, env.data
+    substeps = max(1, round(env.control_dt / model.opt.timestep))
+    physics = _median_time(lambda: [mujoco.mj_step(model, data) for _ in range(substeps)], 300)
+    backend = env._pipeline.backend
+    render = _median_time(lambda: backend.render(data), 300)
+
+    # Reset: the first one compiles the scene, later ones reuse it.
+    fresh = MiaGraspEnv(objects=["can_00"])
+    start = time.perf_counter()
+    fresh.reset(seed=0)
+    first_reset = time.perf_counter() - start
+    cached_reset = _median_time(lambda: fresh.reset(seed=1), 50)
+    env.close()
+    fresh.close()
+    return {
+        "env_step_ms": 1e3 * env_step,
+        "steps_per_s": 1.0 / env_step,
+        "physics_ms": 1e3 * physics,
+        "render_ms": 1e3 * render,
+        "ratio": env_step / (physics + render),
+        "substeps": substeps,
+        "first_reset_ms": 1e3 * first_reset,
+        "cached_reset_ms": 1e3 * cached_reset,
+    }
+
+
+def baseline_success(episodes: int) -> dict[tuple[str, str], tuple[float, dict[str, int]]]:
+    results = {}
+    for split in ("seen", "unseen"):
+        env = MiaGraspEnv(split=split)
+        for name in ("rule_based", "close_at_goal", "random"):
+            agent = make_baseline(name, env)
+            outcomes: dict[str, int] = {}
+            for seed in range(episodes):
+                obs, _ = env.reset(seed=seed)
+                done = False
+                info: dict = {}
+                while not done:
+                    action, _ = agent.predict(obs)
+                    obs, _, terminated, truncated, info = env.step(action)
+                    done = terminated or truncated
+                outcomes[info["outcome"]] = outcomes.get(info["outcome"], 0) + 1
+            results[(name, split)] = (outcomes.get("success", 0) / episodes, outcomes)
+        env.close()
+    return results
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--episodes", type=int, default=20)
+    args = parser.parse_args()
+    f = step_figures(args.steps)
+    print(f"env step (default observation): {f['env_step_ms']:.3f} ms median "
+          f"= {f['steps_per_s']:.0f} steps/s, single process")
+    print(f"unavoidable work: {f['substeps']} physics substeps {f['physics_ms']:.3f} ms + bare "
+          f"depth render {f['render_ms']:.3f} ms")
+    print(f"ratio env step / unavoidable work: {f['ratio']:.2f} (target <= 1.5)")
+    print(f"reset: first (compiles the scene) {f['first_reset_ms']:.1f} ms, cached "
+          f"{f['cached_reset_ms']:.2f} ms median (target < 5 ms)")
+    if args.episodes > 0:
+        print(f"\nbaselines, {args.episodes} seeded episodes per split:")
+        print("| baseline | split | success | outcomes |")
+        print("|---|---|---|---|")
+        for (name, split), (rate, outcomes) in baseline_success(args.episodes).items():
+            print(f"| {name} | {split} | {100 * rate:.0f} % | {outcomes} |")
+
+
+if __name__ == "__main__":
+    main()

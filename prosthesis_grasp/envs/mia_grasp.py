@@ -271,6 +271,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
             # points above a 5 mm margin; 0.6 m: beyond the dome's 0.55 m nothing matters.
             table_margin=0.015,
             workspace_radius=0.6,
+            # Measured in this scene (bench/env.py, 64 x 48): the GL render took 0.7-1.9 ms per
+            # frame against 1.9-4.2 ms for mj_multiRay, whose cost grows with the objects'
+            # visual mesh triangles (1,500-2,500 here); both agree within 2 mm.
+            backend="gl",
             noise=NoiseConfig(
                 mount_translation=self.randomization.mount_translation,
                 mount_rotation=self.randomization.mount_rotation,
@@ -306,6 +310,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.data: mujoco.MjData | None = None
         self._data_model: mujoco.MjModel | None = None
         self._open_hand_points: NDArray[np.float64] | None = None
+        self._meshes: dict[tuple[str, float], Any] = {}
         self._renderer_model: mujoco.MjModel | None = None
 
     # ------------------------------------------------------------------------------ scenes
@@ -369,14 +374,18 @@ class MiaGraspEnv(gym.Env, EzPickle):
         data.qpos[adr : adr + 3] = object_pose.pos
         data.qpos[adr + 3 : adr + 7] = object_pose.quat
 
-        # Trajectory in the world: the object's mesh where it stands.
-        mesh = obj.load_mesh() if scale == 1.0 else obj.with_scale(scale).load_mesh()
-        mesh = mesh.copy()
-        mesh.apply_transform(object_pose.matrix())
-        self.trajectory = self._sample_clear_trajectory(mesh, rng)
+        # The trajectory is sampled in the object's frame, on its cached mesh (and ray tree),
+        # then moved into the world: the object's pose is a yaw and a horizontal shift, which
+        # keep the vertical that the dome and Eq. 5.2 use, so this equals sampling in the world.
+        self.trajectory = self._sample_clear_trajectory(
+            self._mesh_for(name, scale), rng, table_height=TABLE_HEIGHT - object_pose.pos[2]
+        )
+        self.object_pose = object_pose  # the trajectory's frame in the world
         traj = self.trajectory
-        self._traj_pos = np.asarray(traj.positions)
-        self._traj_quat = np.asarray(traj.quaternions)
+        self._traj_pos = object_pose.apply(np.asarray(traj.positions))
+        self._traj_quat = quat_multiply(
+            np.broadcast_to(object_pose.quat, np.shape(traj.quaternions)), traj.quaternions
+        )
         self._t_goal = float(traj.events["goal"])
         self._t_end = float(traj.events["end"]) + _END_HOLD_S
         hand = scene.hand_root_qpos
@@ -452,7 +461,17 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self._open_hand_points = np.vstack(points)
         return self._open_hand_points
 
-    def _sample_clear_trajectory(self, mesh: Any, rng: np.random.Generator) -> Any:
+    def _mesh_for(self, name: str, scale: float) -> Any:
+        """The object's visual mesh (object frame, scaled), loaded once per (object, scale)."""
+        key = (name, scale)
+        if key not in self._meshes:
+            obj = self.catalog.get(name)
+            self._meshes[key] = (obj if scale == 1.0 else obj.with_scale(scale)).load_mesh()
+        return self._meshes[key]
+
+    def _sample_clear_trajectory(
+        self, mesh: Any, rng: np.random.Generator, *, table_height: float
+    ) -> Any:
         """Sample approach trajectories until the open hand stays above the table all along.
 
         A user does not drive the hand into the table; the trajectory module knows only the palm
@@ -472,7 +491,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
                 self.trajectory_config,
                 rng,
                 tool_frame=self.spec_hand.grasp_site.pose,
-                table_height=TABLE_HEIGHT,
+                table_height=table_height,
             )
             approach = np.asarray(trajectory.times) <= trajectory.events["goal"]
             rotations = quat_to_matrix(np.asarray(trajectory.quaternions)[approach])
@@ -480,7 +499,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
                 np.einsum("tij,mj->tmi", rotations, points)[..., 2]
                 + np.asarray(trajectory.positions)[approach, 2][:, None]
             )
-            clearance = float(heights.min()) - TABLE_HEIGHT
+            clearance = float(heights.min()) - table_height
             if clearance > best_clearance:
                 best, best_clearance = trajectory, clearance
             if clearance >= _TABLE_CLEARANCE:
@@ -583,7 +602,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
     def _warning_count(self) -> int:
         assert self.data is not None
-        return int(sum(w.number for w in self.data.warning))
+        return int(self.data.warning.number.sum())
 
     def _unstable(self) -> bool:
         data = self.data

@@ -192,3 +192,10 @@ def test_load_rejects_a_malformed_catalog(tmp_path: Path) -> None:
     (tmp_path / CATALOG_FILE).write_text("version: 7\nobjects: []\n")
     with pytest.raises(DataFormatError, match="expected a mapping with version 1"):
         Catalog.load(tmp_path)
+
+
+def test_default_aperture_is_the_mia_hands() -> None:
+    from prosthesis_grasp.hands import mia_right
+    from prosthesis_grasp.objects import DEFAULT_MAX_APERTURE
+
+    assert mia_right().max_aperture == DEFAULT_MAX_APERTURE

@@ -36,7 +36,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p_import.add_argument("--mass", type=float, default=None, help="kg (default: from density)")
     p_import.add_argument("--density", type=float, default=None, help="kg/m^3 (default 1000)")
     p_import.add_argument("--scale", type=float, default=1.0, help="file units to m")
-    p_import.add_argument("--max-aperture", type=float, default=None, help="m (default 0.10)")
+    p_import.add_argument(
+        "--max-aperture", type=float, default=None, help="m (default: the --hand's aperture)"
+    )
+    p_import.add_argument(
+        "--hand",
+        default="mia_right",
+        help="hand whose largest aperture the object must fit (mia_right)",
+    )
     p_import.add_argument("--decomposition", choices=("auto", "always", "never"), default="auto")
     p_import.add_argument("--cache-dir", type=Path, default=None, help="CoACD cache folder")
     p_import.set_defaults(handler=_import)
@@ -94,9 +101,17 @@ def _show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _aperture(args: argparse.Namespace) -> float:
+    """The aperture an imported object must fit: given, or the named hand's (m)."""
+    if args.max_aperture is not None:
+        return float(args.max_aperture)
+    from prosthesis_grasp.hands import get_hand
+
+    return get_hand(args.hand).max_aperture
+
+
 def _import(args: argparse.Namespace) -> int:
     from prosthesis_grasp.objects.mesh_import import DEFAULT_DENSITY, import_mesh
-    from prosthesis_grasp.objects.spec import DEFAULT_MAX_APERTURE
 
     catalog = _catalog(args)
     assets = import_mesh(
@@ -106,7 +121,7 @@ def _import(args: argparse.Namespace) -> int:
         mass=args.mass,
         density=DEFAULT_DENSITY if args.density is None else args.density,
         scale=args.scale,
-        max_aperture=DEFAULT_MAX_APERTURE if args.max_aperture is None else args.max_aperture,
+        max_aperture=_aperture(args),
         decomposition=args.decomposition,
         cache_dir=args.cache_dir,
     )

@@ -124,8 +124,7 @@ def import_mesh(
         friction: MuJoCo friction (sliding, torsional m, rolling m).
         contact: contact parameters (default :class:`ContactParams`).
         max_aperture: the hand's largest opening (m); objects whose smallest graspable dimension
-            exceeds it are rejected. Default :data:`DEFAULT_MAX_APERTURE` (placeholder for
-            ``HandSpec.max_aperture``).
+            exceeds it are rejected. Default :data:`DEFAULT_MAX_APERTURE` (the Mia's).
         decomposition: ``"auto"`` runs CoACD unless the mesh is convex, ``"always"`` runs it,
             ``"never"`` uses the single convex hull.
         coacd_params: CoACD settings.

@@ -60,10 +60,12 @@ __all__ = [
     "load_hulls",
 ]
 
-#: Largest opening between the Mia's thumb and fingers (m). PLACEHOLDER figure, to be replaced by
-#: ``HandSpec.max_aperture`` from the hands package: 0.10 m is the task's stated default, of the
-#: order of the 82 mm palm width of the Mia (seed 004, Table 4.1) plus finger reach.
-DEFAULT_MAX_APERTURE = 0.10
+#: Largest opening between the Mia's thumb and fingers (m): the thumb-tip to index-tip surface
+#: distance of the open hand, ``HandSpec.max_aperture`` of ``mia_right`` (forward kinematics of
+#: Prensilia's URDF). Kept here as a number so that the object library does not depend on the
+#: hands package; tests/test_objects_catalog.py checks that the two agree. Other hands: pass
+#: ``max_aperture`` (the CLI's ``--hand NAME`` reads it from the hand's spec).
+DEFAULT_MAX_APERTURE = 0.105
 
 #: Heaviest object accepted (kg). Seed 004 2.1.1: most objects of daily living weigh under 1 kg;
 #: 2 kg leaves room for the heavy end of daily objects (YCB bleach cleanser 1.131 kg, Calli et al.

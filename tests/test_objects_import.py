@@ -161,7 +161,7 @@ def test_object_wider_than_the_aperture_is_refused(tmp_path: Path) -> None:
     with pytest.raises(
         MeshError,
         match=r"crate\.stl: smallest graspable dimension 0\.2 m exceeds the hand's maximum "
-        r"aperture 0\.1 m",
+        r"aperture 0\.105 m",
     ):
         import_mesh(path, "box", mass=0.5)
     # A bigger hand takes it.

@@ -95,6 +95,10 @@ class TrainConfig:
         eval_episodes: episodes of the evaluation at the end of training, per seed (0: none).
         eval_seeds: seeds of that evaluation.
         torch_threads: torch intra-op threads per process.
+        warm_start_baseline: a scripted baseline (``rule_based``, ``close_at_goal``) whose
+            actions the policy imitates before PPO starts (behaviour cloning); ``None``: none.
+        warm_start_steps: env steps (summed over envs) of the baseline's demonstrations.
+        warm_start_epochs: passes of the imitation fit over the demonstrations.
     """
 
     env_id: str = DEFAULT_ENV_ID
@@ -125,6 +129,9 @@ class TrainConfig:
     eval_episodes: int = 10
     eval_seeds: int = 1
     torch_threads: int = 1
+    warm_start_baseline: str | None = None
+    warm_start_steps: int = 0
+    warm_start_epochs: int = 10
 
     def __post_init__(self) -> None:
         if not isinstance(self.env_id, str) or not self.env_id:
@@ -170,6 +177,17 @@ class TrainConfig:
         _positive_int("eval_episodes", self.eval_episodes, allow_zero=True)
         _positive_int("eval_seeds", self.eval_seeds)
         _positive_int("torch_threads", self.torch_threads)
+        _positive_int("warm_start_steps", self.warm_start_steps, allow_zero=True)
+        _positive_int("warm_start_epochs", self.warm_start_epochs)
+        if self.warm_start_baseline is not None:
+            check_choice(
+                "warm-start baseline", self.warm_start_baseline, ("rule_based", "close_at_goal")
+            )
+            if self.warm_start_steps < self.n_envs:
+                raise ConfigError(
+                    f"warm_start_steps must be at least n_envs = {self.n_envs} with a "
+                    f"warm-start baseline; got {self.warm_start_steps}"
+                )
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> TrainConfig:

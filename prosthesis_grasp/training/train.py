@@ -234,6 +234,21 @@ def train(
             )
         else:
             model = build_model(config, venv, seed, run_dir / "tb")
+            if config.warm_start_baseline is not None:
+                from prosthesis_grasp.training.warmstart import warm_start
+
+                figures = warm_start(
+                    model,
+                    venv,
+                    config.warm_start_baseline,
+                    config.warm_start_steps,
+                    config.warm_start_epochs,
+                    config.batch_size,
+                    config.gamma,
+                )
+                _write_json(
+                    run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures}
+                )
         remaining = timesteps - int(model.num_timesteps)
         if remaining < 1:
             raise ConfigError(

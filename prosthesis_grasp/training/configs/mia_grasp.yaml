@@ -25,7 +25,9 @@ prosthesis_grasp/MiaGrasp-v0:
   n_steps: 1024
   batch_size: 256
   n_epochs: 3
-  learning_rate: 3.0e-4
+  # 1e-4 and log_std -1 (std 0.37 of the [-1, 1] range): fine-tuning the warm-started policy
+  # without shaking it off what it imitated.
+  learning_rate: 1.0e-4
   # Horizon of about 100 control steps: gamma 0.99 (effective horizon 100 steps, 5 s at 20 Hz).
   gamma: 0.99
   gae_lambda: 0.95
@@ -34,7 +36,7 @@ prosthesis_grasp/MiaGrasp-v0:
   vf_coef: 0.5
   max_grad_norm: 0.5
   target_kl: 0.05
-  log_std_init: -0.5
+  log_std_init: -1.0
   net_arch_pi: [256, 128]
   net_arch_vf: [256, 128]
   # DexPoint's per-point MLP was 3-64-256; 5-64-128 here for the budget (see n_points).
@@ -44,3 +46,9 @@ prosthesis_grasp/MiaGrasp-v0:
   eval_episodes: 20
   eval_seeds: 1
   torch_threads: 1
+  # Behaviour-cloning warm start from the close-at-goal baseline (training/warmstart.py): from a
+  # random policy PPO reached 17-23 % success on seen objects after 75k steps here, against the
+  # baseline's 58 %; imitating the baseline first, then improving on it, fits the CPU budget.
+  warm_start_baseline: close_at_goal
+  warm_start_steps: 20000
+  warm_start_epochs: 10

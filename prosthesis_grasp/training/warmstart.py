@@ -1,0 +1,102 @@
+"""Behaviour-cloning warm start: the policy imitates a scripted baseline before PPO.
+
+PPO from a random policy spends most of a small CPU budget discovering when to close; the
+scripted baselines already close at the right moment. The warm start drives the training envs
+with a baseline (through the same ``VecNormalize`` wrapper, so the normalisation statistics and
+the observations are those PPO then sees), fits the policy's mean action to the baseline's
+actions (mean squared error) and the value head to the demonstrations' discounted returns,
+then hands the policy to PPO, which improves on it. Deterministic for a seed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch as th
+
+__all__ = ["warm_start"]
+
+
+def _demonstrations(venv: Any, baseline: str, steps: int, gamma: float) -> dict[str, Any]:
+    from prosthesis_grasp.envs import make_env
+    from prosthesis_grasp.policies.baselines import make_baseline
+
+    n_envs = venv.num_envs
+    # Baselines read the hand spec, control rate and action shape from an env; one per
+    # training env keeps each one's per-episode state apart.
+    probe = make_env("mia_grasp")
+    agents = [make_baseline(baseline, probe) for _ in range(n_envs)]
+    probe.close()
+    obs = venv.reset()
+    raw = venv.get_original_obs()
+    observations: dict[str, list[np.ndarray]] = {key: [] for key in obs}
+    actions, rewards, dones = [], [], []
+    for _ in range(max(1, steps // n_envs)):
+        act = np.stack(
+            [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
+        )
+        for key, value in obs.items():
+            observations[key].append(np.asarray(value, dtype=np.float32).copy())
+        actions.append(act.astype(np.float32))
+        obs, reward, done, _ = venv.step(act)
+        raw = venv.get_original_obs()
+        rewards.append(np.asarray(reward, dtype=np.float64))
+        dones.append(np.asarray(done, dtype=bool))
+    # Discounted returns per env stream, cut at episode ends (the last, unfinished stretch is
+    # bootstrapped with zero: the value fit only needs to be roughly right before PPO).
+    reward_arr, done_arr = np.stack(rewards), np.stack(dones)
+    returns = np.zeros_like(reward_arr)
+    running = np.zeros(n_envs)
+    for t in range(len(reward_arr) - 1, -1, -1):
+        running = reward_arr[t] + gamma * running * (~done_arr[t])
+        returns[t] = running
+    flat = {key: np.concatenate(values) for key, values in observations.items()}
+    return {
+        "obs": flat,
+        "actions": np.concatenate(actions),
+        "returns": returns.reshape(-1).astype(np.float32),
+        "episodes": int(done_arr.sum()),
+    }
+
+
+def warm_start(
+    model: Any, venv: Any, baseline: str, steps: int, epochs: int, batch_size: int, gamma: float
+) -> dict[str, float]:
+    """Collect ``steps`` demonstration steps from ``baseline`` and fit ``model.policy`` to them.
+
+    Returns:
+        Figures for the run directory: demonstration steps and episodes, and the final action
+        and value losses.
+    """
+    demos = _demonstrations(venv, baseline, steps, gamma)
+    policy = model.policy
+    policy.set_training_mode(True)
+    optimizer = policy.optimizer
+    n = len(demos["actions"])
+    rng = np.random.default_rng(int(model.seed or 0))
+    action_loss = value_loss = float("nan")
+    for _ in range(epochs):
+        order = rng.permutation(n)
+        for start in range(0, n, batch_size):
+            idx = order[start : start + batch_size]
+            obs = {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}
+            target = th.as_tensor(demos["actions"][idx])
+            returns = th.as_tensor(demos["returns"][idx])
+            distribution = policy.get_distribution(obs)
+            mean = distribution.distribution.mean
+            values = policy.predict_values(obs).flatten()
+            loss_a = th.mean((mean - target) ** 2)
+            loss_v = th.mean((values - returns) ** 2)
+            loss = loss_a + 0.5 * loss_v
+            optimizer.zero_grad()
+            loss.backward()
+            th.nn.utils.clip_grad_norm_(policy.parameters(), model.max_grad_norm)
+            optimizer.step()
+            action_loss, value_loss = float(loss_a.detach()), float(loss_v.detach())
+    return {
+        "steps": float(n),
+        "episodes": float(demos["episodes"]),
+        "action_mse": action_loss,
+        "value_mse": value_loss,
+    }

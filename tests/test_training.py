@@ -31,7 +31,8 @@ from prosthesis_grasp.training.vec import make_single_env, make_vec_env
 
 TIMESTEPS = 2000
 # Small rollouts so that 2,000 steps hold several updates and two checkpoints.
-SMALL = ["n_steps=250", "batch_size=125", "n_epochs=2", "checkpoint_freq=1000"]
+SMALL = ["n_steps=250", "batch_size=125", "n_epochs=2", "checkpoint_freq=1000",
+         "warm_start_steps=200", "warm_start_epochs=1"]
 
 
 @pytest.fixture(scope="module")
@@ -89,8 +90,13 @@ def test_training_run_writes_complete_run_directory(run_dir: Path) -> None:
     config = load_config(run_dir / "config.yaml")
     assert config == load_config(
         "mia_grasp",
-        overrides={"n_steps": 250, "batch_size": 125, "n_epochs": 2, "checkpoint_freq": 1000},
+        overrides={"n_steps": 250, "batch_size": 125, "n_epochs": 2, "checkpoint_freq": 1000,
+                   "warm_start_steps": 200, "warm_start_epochs": 1},
     )
+    # The warm start ran first and left its figures.
+    warm = json.loads((run_dir / "warm_start.json").read_text())
+    assert warm["baseline"] == "close_at_goal" and warm["steps"] == 200
+    assert np.isfinite(warm["action_mse"]) and np.isfinite(warm["value_mse"])
     args = json.loads((run_dir / "args.json").read_text())
     assert (args["timesteps"], args["seed"], args["n_envs"], args["vec_env"]) == (
         TIMESTEPS,
@@ -129,7 +135,8 @@ def test_checkpoint_loads_with_its_statistics(run_dir: Path) -> None:
 def test_saved_and_reloaded_policy_gives_identical_actions(tmp_path: Path) -> None:
     from stable_baselines3.common.vec_env import VecNormalize
 
-    config = load_config("mia_grasp", overrides={"n_envs": 1, "n_steps": 64, "batch_size": 32})
+    config = load_config("mia_grasp", overrides={"n_envs": 1, "n_steps": 64, "batch_size": 32,
+                                                 "warm_start_baseline": None})
     venv = VecNormalize(
         make_vec_env(config.env_id, config.env_kwargs, 1, "dummy"),
         norm_obs_keys=list(config.norm_obs_keys),
@@ -219,6 +226,7 @@ def test_resume_continues_from_checkpoint(tmp_path: Path) -> None:
             "n_epochs": 1,
             "checkpoint_freq": 100,
             "eval_episodes": 0,
+            "warm_start_baseline": None,
         },
     )
     first = train(config, 200, seed=1, out=tmp_path / "run")

@@ -32,9 +32,9 @@ def test_shipped_config_loads() -> None:
     assert "mia_grasp" in shipped_configs()
     config = load_config("mia_grasp")
     assert config.env_id == DEFAULT_ENV_ID
-    # DexPoint's cloud sizes and one env per core.
-    assert config.env_kwargs["n_points"] == 512
-    assert config.env_kwargs["n_imagined"] == 96
+    # Half DexPoint's cloud sizes (the config's comment says why) and one env per core.
+    assert config.env_kwargs["n_points"] == 256
+    assert config.env_kwargs["n_imagined"] == 64
     assert config.n_envs == 2
     assert "points" not in config.norm_obs_keys
 
@@ -211,3 +211,12 @@ def test_sweep_conditions() -> None:
     assert dict(conditions)["action_noise=0.1"] == {"action_noise": 0.1}
     with pytest.raises(ConfigError, match=r"noise level must lie in \[0, 1\]; got 5.0"):
         sweep_conditions((5.0,), ())
+
+
+def test_warm_start_settings_are_checked() -> None:
+    config = load_config("mia_grasp")
+    assert config.warm_start_baseline == "close_at_goal" and config.warm_start_steps > 0
+    with pytest.raises(UnknownNameError, match="no warm-start baseline 'random'"):
+        load_config("mia_grasp", overrides={"warm_start_baseline": "random"})
+    with pytest.raises(ConfigError, match="warm_start_steps must be at least n_envs = 2"):
+        load_config("mia_grasp", overrides={"warm_start_steps": 1})

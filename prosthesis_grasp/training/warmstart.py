@@ -61,7 +61,14 @@ def _demonstrations(venv: Any, baseline: str, steps: int, gamma: float) -> dict[
 
 
 def warm_start(
-    model: Any, venv: Any, baseline: str, steps: int, epochs: int, batch_size: int, gamma: float
+    model: Any,
+    venv: Any,
+    baseline: str,
+    steps: int,
+    epochs: int,
+    batch_size: int,
+    gamma: float,
+    value_epochs: int = 20,
 ) -> dict[str, float]:
     """Collect ``steps`` demonstration steps from ``baseline`` and fit ``model.policy`` to them.
 
@@ -94,6 +101,28 @@ def warm_start(
             th.nn.utils.clip_grad_norm_(policy.parameters(), model.max_grad_norm)
             optimizer.step()
             action_loss, value_loss = float(loss_a.detach()), float(loss_v.detach())
+    # Then the value head alone: PPO's first advantages come from it, and a poor fit makes
+    # them noise that walks the imitated policy away (measured: deterministic success fell
+    # from the baseline's level to 17 % within 40k steps when the value was fitted jointly
+    # only).
+    value_params = [p for name, p in policy.named_parameters() if "value" in name]
+    value_optimizer = th.optim.Adam(value_params, lr=1e-3)
+    for _ in range(value_epochs):
+        order = rng.permutation(n)
+        for start in range(0, n, batch_size):
+            idx = order[start : start + batch_size]
+            obs = {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}
+            with th.no_grad():
+                features = policy.extract_features(obs)
+                if isinstance(features, tuple):  # separate actor and critic extractors
+                    features = features[1]
+            latent = policy.mlp_extractor.forward_critic(features)
+            values = policy.value_net(latent).flatten()
+            loss_v = th.mean((values - th.as_tensor(demos["returns"][idx])) ** 2)
+            value_optimizer.zero_grad()
+            loss_v.backward()
+            value_optimizer.step()
+            value_loss = float(loss_v.detach())
     return {
         "steps": float(n),
         "episodes": float(demos["episodes"]),

@@ -25,18 +25,20 @@ prosthesis_grasp/MiaGrasp-v0:
   n_steps: 1024
   batch_size: 256
   n_epochs: 3
-  # 1e-4 and log_std -1 (std 0.37 of the [-1, 1] range): fine-tuning the warm-started policy
-  # without shaking it off what it imitated.
-  learning_rate: 1.0e-4
+  # Fine-tuning the warm-started policy without shaking it off what it imitated: measured, at
+  # 1e-4, clip 0.2 and log_std -1 its deterministic success fell to 17 % within 40k steps.
+  learning_rate: 3.0e-5
   # Horizon of about 100 control steps: gamma 0.99 (effective horizon 100 steps, 5 s at 20 Hz).
   gamma: 0.99
   gae_lambda: 0.95
-  clip_range: 0.2
+  clip_range: 0.1
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   target_kl: 0.05
-  log_std_init: -1.0
+  # Velocity actions integrate: noise of std 0.37 drifts a motor by about 0.5 rad over an
+  # approach (the hand closes early); std 0.14 drifts it by about 0.17 rad.
+  log_std_init: -2.0
   net_arch_pi: [256, 128]
   net_arch_vf: [256, 128]
   # DexPoint's per-point MLP was 3-64-256; 5-64-128 here for the budget (see n_points).
@@ -50,5 +52,5 @@ prosthesis_grasp/MiaGrasp-v0:
   # random policy PPO reached 17-23 % success on seen objects after 75k steps here, against the
   # baseline's 58 %; imitating the baseline first, then improving on it, fits the CPU budget.
   warm_start_baseline: close_at_goal
-  warm_start_steps: 20000
+  warm_start_steps: 16000
   warm_start_epochs: 10

@@ -1,137 +1,156 @@
-"""Bench: the 50 Hz loop (camera -> perception -> policy -> trigger -> driver) with the driver
-stage going through the CAN client, the virtual bus, CanBridge, the serial driver, a pty and the
-simulated firmware, against a baseline loop whose driver stage writes to an in-process plant.
+"""Bench: the hardware-in-the-loop session at 50 Hz (camera -> perception -> policy -> trigger ->
+driver) on the MuJoCo hand, with each cycle's command delivered over the CAN client, the virtual
+bus, CanBridge (safety layer), the serial driver, a pty and the simulated firmware, against a
+baseline measured in the same process and session whose driver stage writes the targets
+straight into the plant.
 
-Prints per-stage and end-to-end latency (median, p99), overruns, the ratio to the baseline, and
-the ratio of the p99 to the 100-125 ms controller-delay budget of Farrell and Weir 2007 and to
-seed 004's 200 ms response-time requirement 3(e). Usage: python bench/bridge.py [--duration S]
+End-to-end latency of a cycle = its release -> the firmware's log of that cycle's command (the
+delivery probe dithers the MRL target by one unit each cycle so every command is found in the
+log; baseline: release -> the plant call returns). Prints median and p99 against the
+100-125 ms controller-delay budget of Farrell and Weir 2007 and seed 004's 200 ms
+response-time requirement 3(e), the ratios bridge / baseline, overruns (with the stage that
+was slowest in each overrun cycle), release jitter and the issue's target (p99 < 20 ms, no
+overrun in 60 s). Baseline runs come before and after the bridge run (half each), so that a
+load change on the machine shows as a difference between the two.
+
+Usage: MUJOCO_GL=egl python bench/bridge.py [--duration 60] [--baseline 20] [--no-gc-control]
+[--switch-interval S] [--nice N]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
+import sys
+import time
 
-import can
 import numpy as np
 
-from prosthesis_grasp.hardware.can_bridge import CanBridge, CanHandClient
-from prosthesis_grasp.hardware.driver import MiaSerialDriver
-from prosthesis_grasp.hardware.realtime import LoopStats, RealtimeLoop, Tick
-from prosthesis_grasp.hardware.safety import SafeHand
-from prosthesis_grasp.hardware.sim_hand import (
-    FirstOrderPlant,
-    PlantConfig,
-    PlantHand,
-    SimulatedMiaFirmware,
-)
-from prosthesis_grasp.hardware.transport import SerialTransport, open_pty_pair
+from prosthesis_grasp.hardware.realtime import LatencyStats, LoopStats, RealtimeLoop
+from prosthesis_grasp.hardware.session import BridgeSession, SessionConfig
 
 BUDGET_FARRELL_WEIR_S = (0.100, 0.125)  # Farrell and Weir 2007, IEEE TNSRE 15(1):111-118
 BUDGET_SEED_004_S = 0.200  # seed 004, requirement 3(e)
+TARGET_P99_S = 0.020  # issue 9: p99 under 20 ms at 50 Hz
+UNLIMITED = (1e6, 1e6, 1e6)  # motor units/s
 
 
-def stages(send):
-    """Small real stages: a 64 x 64 depth frame, back-projection to points, a scripted policy,
-    a scripted trigger, and ``send`` as the driver."""
-    rays = np.random.default_rng(0).normal(size=(64 * 64, 3))
-
-    def camera(tick: Tick):
-        return tick, np.full((64, 64), 0.6 - 0.002 * (tick.index % 200))
-
-    def perception(frame):
-        tick, depth = frame
-        points = rays * depth.reshape(-1, 1)
-        return tick, float(np.linalg.norm(points, axis=1).min())
-
-    def policy(obs):
-        tick, distance = obs
-        phase = (tick.index % 200) / 200.0
-        return tick, np.array([1.0, 1.3, -1.2]) * phase * (distance < 1.0)
-
-    def trigger(act):
-        tick, target = act
-        return target if tick.index % 200 > 20 else np.zeros(3)
-
-    return [
-        ("camera", camera),
-        ("perception", perception),
-        ("policy", policy),
-        ("trigger", trigger),
-        ("driver", send),
-    ]
+def _ms(stats: LatencyStats) -> str:
+    return f"median {stats.median * 1e3:7.3f} ms   p99 {stats.p99 * 1e3:7.3f} ms"
 
 
-def report(title: str, stats: LoopStats) -> None:
-    print(f"{title}: {stats.cycles} cycles, {stats.overruns} overruns, {stats.skipped} skipped")
+def report(title: str, stats: LoopStats, total: LatencyStats) -> None:
+    """Print one run's per-stage and end-to-end figures."""
+    print(
+        f"{title}: {stats.cycles} cycles, {stats.overruns} overruns {stats.overrun_stages}, "
+        f"{stats.skipped} skipped releases, {stats.gc_collections} slack gc collections"
+    )
     for name, s in stats.stages.items():
-        print(f"  {name:<11} median {s.median * 1e3:7.3f} ms   p99 {s.p99 * 1e3:7.3f} ms")
-    e = stats.end_to_end
-    print(f"  end-to-end  median {e.median * 1e3:7.3f} ms   p99 {e.p99 * 1e3:7.3f} ms")
+        print(f"  {name:<22} {_ms(s)}")
+    print(f"  {'release jitter':<22} {_ms(stats.jitter)}   max {stats.jitter.max * 1e3:.3f} ms")
+    print(f"  {'loop (release->driver)':<22} {_ms(stats.end_to_end)}")
+    print(f"  {'end-to-end':<22} {_ms(total)}   max {total.max * 1e3:.3f} ms")
+
+
+def baseline_run(session: BridgeSession, duration: float, gc_control: bool) -> LoopStats:
+    """The same stages, the driver stage writing the targets into the plant in-process."""
+    stages = session.stages()
+    stages[-1] = ("driver", session.plant.set_position_targets_rad)
+    loop = RealtimeLoop(
+        stages, rate_hz=session.config.rate_hz, clock=time.monotonic, gc_control=gc_control
+    )
+    return loop.run(duration_s=duration)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--duration", type=float, default=60.0, help="seconds per run")
+    parser.add_argument("--duration", type=float, default=60.0, help="bridge run, s")
+    parser.add_argument("--baseline", type=float, default=20.0, help="baseline runs, s in all")
     parser.add_argument("--rate", type=float, default=50.0, help="loop rate, Hz")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--no-gc-control", action="store_true", help="leave the automatic garbage collector on"
+    )
+    parser.add_argument(
+        "--switch-interval",
+        type=float,
+        default=None,
+        help="the interpreter's thread switch interval during the runs, s (default: the session's)",
+    )
+    parser.add_argument(
+        "--nice",
+        type=int,
+        default=0,
+        help="add this to the process's nice value first (negative: higher CPU priority, "
+        "needs the privilege; 0: unchanged)",
+    )
     args = parser.parse_args()
-    contact = PlantConfig(contact_units=(110, 140, 160))
-
-    # Baseline: the same stages, the driver stage writing straight to an in-process plant.
-    plant = PlantHand(FirstOrderPlant(contact))
-    plant.set_stream("positions", True)
-    safe = SafeHand(plant)
-
-    def send_local(target):
-        safe.set_positions_rad(target)
-        safe.service()
-
-    base = RealtimeLoop(stages(send_local), rate_hz=args.rate).run(duration_s=args.duration)
-
-    # Full chain: CAN client -> virtual bus -> CanBridge -> serial driver -> pty -> firmware.
-    master, path = open_pty_pair()
-    firmware = SimulatedMiaFirmware(FirstOrderPlant(contact), master).start()
-    driver = MiaSerialDriver(SerialTransport(path))
-    bus_bridge = can.Bus(interface="virtual", channel="bench")
-    bus_client = can.Bus(interface="virtual", channel="bench")
-    bridge = CanBridge(bus_bridge, driver).start()
-    client = CanHandClient(bus_client)
-
-    def send_can(target):
-        client.service()
-        client.set_positions_rad(target)
-
-    try:
-        full = RealtimeLoop(stages(send_can), rate_hz=args.rate).run(duration_s=args.duration)
-    finally:
-        bridge.stop()
-        firmware.stop()
-        driver.close()
-        firmware.close()
-        bus_bridge.shutdown()
-        bus_client.shutdown()
-
-    report("baseline (in-process plant)", base)
-    report("bridge (CAN virtual + pty serial + simulated firmware)", full)
-    p99 = full.end_to_end.p99
+    if args.nice:
+        try:
+            print(f"nice value now {os.nice(args.nice)}")
+        except PermissionError as exc:
+            print(f"nice {args.nice} refused ({exc}); running at the default priority")
+    gc_control = not args.no_gc_control
+    load = os.getloadavg()
     print(
-        f"ratio bridge / baseline, end-to-end median: "
-        f"{full.end_to_end.median / base.end_to_end.median:.2f}, "
-        f"p99: {p99 / base.end_to_end.p99:.2f}"
+        f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at "
+        f"start; gc control {'on' if gc_control else 'off'}"
+    )
+    # Slew limits far above the motors' speeds: the bridge forwards each cycle's target at once,
+    # so the probe measures the transport, not the safety ramp (which takes 0.27 s to carry the
+    # MRL through a full closure at its 840 units/s default and would hold back the probe's
+    # value for that long).
+    config = SessionConfig(rate_hz=args.rate, seed=args.seed, max_slew_units_per_s=UNLIMITED)
+    if args.switch_interval is not None:
+        config = dataclasses.replace(config, switch_interval_s=args.switch_interval)
+    with BridgeSession(config) as session:
+        print(f"thread switch interval {sys.getswitchinterval() * 1e3:g} ms")
+        baseline_run(session, 1.0, gc_control)  # warm-up: GL contexts, caches
+        base_a = baseline_run(session, args.baseline / 2, gc_control)
+        full = session.run(args.duration, probe=True, gc_control=gc_control)
+        received = session.delivery_times()
+        sent = session.probe_send_times()
+        base_b = baseline_run(session, args.baseline / 2, gc_control)
+        grasp = (session.in_reach_at, session.grasp_closed_at)
+        strain = session.client.state().strain[:, 0]
+        bridge, firmware = session.bridge.stats, session.firmware
+    load = os.getloadavg()
+    found = np.isfinite(received)
+    total = LatencyStats.of(received[found] - full.releases[found])
+    delivery = LatencyStats.of(received[found] - sent[found])
+    base_total = np.concatenate([base_a.end_to_end_samples, base_b.end_to_end_samples])
+    base = LatencyStats.of(base_total)
+
+    report(f"baseline A ({args.baseline / 2:g} s, in-process plant)", base_a, base_a.end_to_end)
+    report(
+        f"bridge ({args.duration:g} s: CAN virtual + bridge + pty serial + firmware)", full, total
+    )
+    print(f"  {'delivery (send->log)':<22} {_ms(delivery)}   max {delivery.max * 1e3:.3f} ms")
+    print(f"  probes found in the firmware log: {int(found.sum())} of {found.size}")
+    report(f"baseline B ({args.baseline / 2:g} s, in-process plant)", base_b, base_b.end_to_end)
+    print(
+        f"ratio bridge / baseline (A+B), end-to-end median {total.median / base.median:.2f}, "
+        f"p99 {total.p99 / base.p99:.2f}"
+    )
+    p99 = total.p99
+    low, high = BUDGET_FARRELL_WEIR_S
+    print(
+        f"bridge p99 / Farrell-Weir budget {low * 1e3:.0f}-{high * 1e3:.0f} ms: "
+        f"{p99 / low:.3f}-{p99 / high:.3f}; / seed 004 200 ms: {p99 / BUDGET_SEED_004_S:.3f}"
     )
     print(
-        f"bridge p99 / Farrell-Weir budget {BUDGET_FARRELL_WEIR_S[0] * 1e3:.0f}-"
-        f"{BUDGET_FARRELL_WEIR_S[1] * 1e3:.0f} ms: {p99 / BUDGET_FARRELL_WEIR_S[0]:.3f}-"
-        f"{p99 / BUDGET_FARRELL_WEIR_S[1]:.3f}"
-    )
-    print(f"bridge p99 / seed 004 200 ms: {p99 / BUDGET_SEED_004_S:.3f}")
-    print(
-        f"target p99 < 20 ms: {'met' if p99 < 0.020 else 'NOT met'}; "
-        f"overruns: {full.overruns} (target 0)"
+        f"target p99 < {TARGET_P99_S * 1e3:.0f} ms: {'met' if p99 < TARGET_P99_S else 'NOT met'}"
+        f" ({p99 * 1e3:.2f} ms); overruns in {args.duration:g} s: {full.overruns} (target 0)"
     )
     print(
-        f"bridge frames: {bridge.stats.received} received, {bridge.stats.malformed} malformed; "
-        f"firmware commands {firmware.commands}, malformed {firmware.malformed}"
+        f"grasp (loop times of the first run, the warm-up and baseline A): object in reach at "
+        f"{grasp[0]} s, closed at {grasp[1]} s; normal strain at the end "
+        f"{strain.tolist()}; bridge frames {bridge.received} received, {bridge.malformed} "
+        f"malformed; firmware commands {firmware.commands}, malformed {firmware.malformed}, "
+        f"physics time dropped {firmware.dropped_s:.3f} s"
     )
+    print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at the end")
 
 
 if __name__ == "__main__":

@@ -256,3 +256,45 @@ def test_hardware_in_the_loop_grasp_over_can_and_pty(buses):
 def test_config_errors():
     with pytest.raises(ConfigError, match="status_period_s must be finite and positive"):
         CanBridge(None, PlantHand(FirstOrderPlant()), status_period_s=0)
+
+
+def test_pty_wait_readable_wakes_on_input_and_times_out_without():
+    master, path = open_pty_pair()
+    port = SerialTransport(path)
+    try:
+        t0 = time.monotonic()
+        assert master.wait_readable(0.05) is False
+        assert time.monotonic() - t0 >= 0.04  # it did wait
+        port.write(b"@1P+0100*\r")
+        assert master.wait_readable(1.0) is True
+        assert master.read_available() == b"@1P+0100*\r"
+    finally:
+        port.close()
+        master.close()
+    assert master.wait_readable(0.0) is False  # closed: no input, no error
+
+
+@pytest.mark.parametrize("event_driven", [True, False])
+def test_bridge_thread_forwards_in_both_service_modes(buses, event_driven):
+    bus_bridge, bus_client = buses
+    plant = FirstOrderPlant()
+    hand = PlantHand(plant)
+    bridge = CanBridge(bus_bridge, hand).start(event_driven=event_driven)
+    client = CanHandClient(bus_client)
+    try:
+        deadline = time.monotonic() + 2.0
+        client.service()
+        client.set_positions_rad([0.0, 0.5, 0.0])
+        while time.monotonic() < deadline and not np.isfinite(client.positions_rad[1]):
+            client.service()
+            time.sleep(0.005)
+        while time.monotonic() < deadline and plant.positions()[1] < 50.0:
+            client.service()
+            client.set_positions_rad([0.0, 0.5, 0.0])
+            hand.service()
+            time.sleep(0.005)
+    finally:
+        bridge.stop()
+    assert plant.positions()[1] >= 50.0  # 0.5 rad is 91 units: the target got through
+    assert bridge.stats.accepted > 0 and bridge.stats.malformed == 0
+    assert np.isfinite(client.positions_rad[1])  # status frames came back

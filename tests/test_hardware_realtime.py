@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import gc
+
 import pytest
 
 from prosthesis_grasp.errors import ConfigError
@@ -67,6 +69,50 @@ def test_overruns_are_counted_and_missed_releases_skipped():
     # Released or skipped: every slot of the 1 s run (the last overrun may skip past its end).
     assert 50 <= stats.cycles + stats.skipped <= 52
     assert runs[3] - runs[2] == 3  # after a slow cycle the next release is two slots later
+
+
+def test_overruns_name_the_slowest_stage_and_samples_line_up():
+    clock = SimClock()
+    calls = []
+
+    def camera(tick: Tick) -> Tick:
+        calls.append(tick.index)
+        clock.t += 0.03 if len(calls) == 4 else 0.001  # the 4th frame is slow
+        return tick
+
+    def policy(tick: Tick) -> None:
+        clock.t += 0.002
+
+    loop = RealtimeLoop(
+        [("camera", camera), ("policy", policy)], rate_hz=50.0, clock=clock, sleep=clock.sleep
+    )
+    stats = loop.run(n_cycles=6)
+    assert stats.overruns == 1 and stats.overrun_stages == {"camera": 1}
+    assert stats.releases.shape == stats.end_to_end_samples.shape == (6,)
+    assert stats.end_to_end_samples[3] == pytest.approx(0.032)
+    assert stats.releases[4] == pytest.approx(0.02 * 5)  # one release skipped after it
+
+
+def test_gc_control_collects_in_the_slack_only_and_restores_the_collector():
+    clock = SimClock()
+    gc.enable()
+    seen_enabled = []
+
+    def stage(tick: Tick) -> None:
+        seen_enabled.append(gc.isenabled())
+        clock.t += 0.018 if tick.index % 2 else 0.001  # odd cycles leave 2 ms of slack
+
+    loop = RealtimeLoop(
+        [("s", stage)], rate_hz=50.0, clock=clock, sleep=clock.sleep, gc_control=True
+    )
+    stats = loop.run(n_cycles=10)
+    assert not any(seen_enabled)  # the automatic collector was off inside the loop
+    assert stats.gc_collections == 5  # only the even cycles had >= 5 ms of slack
+    assert gc.isenabled() and gc.get_freeze_count() == 0  # restored afterwards
+    with pytest.raises(
+        ConfigError, match=r"gc_slack_s must be finite and non-negative; got -1\.0 s"
+    ):
+        RealtimeLoop([("s", stage)], gc_slack_s=-1.0)
 
 
 def test_real_clock_loop_keeps_its_rate():

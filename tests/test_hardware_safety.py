@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
+from prosthesis_grasp.hardware.presets import open_pose_units, preset_targets
 from prosthesis_grasp.hardware.safety import Fault, SafeHand, SafetyConfig
 from prosthesis_grasp.hardware.sim_hand import FirstOrderPlant, PlantConfig, PlantHand
 from prosthesis_grasp.hardware.transmission import UNITS_PER_S_PER_SPEED
@@ -67,7 +68,26 @@ def test_watchdog_open_action_opens_the_hand():
     assert plant.positions()[1] > 150
     run(clock, safe, 1.0)
     assert safe.faults & Fault.WATCHDOG
-    np.testing.assert_allclose(plant.positions(), 0.0, atol=2.0)
+    np.testing.assert_allclose(plant.positions(), open_pose_units(), atol=2.0)
+
+
+def test_preset_grasp_disarms_the_watchdog_but_not_the_heartbeat():
+    clock, plant, safe = make(SafetyConfig(watchdog_timeout_s=0.2, heartbeat_timeout_s=0.3))
+    safe.heartbeat()
+    safe.set_positions([0, 50, 0])  # a streamed target arms the watchdog
+    run(clock, safe, 0.1)
+    safe.grasp("cylindrical", "close")
+    # 0.6 s without a command: the thumb's full closure (0.5 s) completes, no watchdog trip.
+    run(clock, safe, 0.6, each=safe.heartbeat)
+    assert safe.faults == Fault.NONE and safe.stats.watchdog_trips == 0
+    np.testing.assert_allclose(plant.positions(), preset_targets("cylindrical", "close"), atol=1.0)
+    safe.set_positions([0, 50, 0])  # streaming again re-arms it
+    run(clock, safe, 0.21, each=safe.heartbeat)
+    assert safe.faults & Fault.WATCHDOG and safe.stats.watchdog_trips == 1
+    safe.reset()
+    safe.grasp("pinch", "close")
+    run(clock, safe, 0.31)  # no heartbeat: lost, even with the watchdog disarmed
+    assert safe.faults & Fault.HEARTBEAT_LOST and safe.stats.heartbeat_trips == 1
 
 
 def test_heartbeat_loss_is_detected():
@@ -130,7 +150,7 @@ def test_stop_and_cancel_win_over_motion():
     assert safe.stats.rejected == 3 and safe.faults & Fault.STOPPED
     safe.cancel()  # cancel while stopped still opens
     run(clock, safe, 1.0)
-    np.testing.assert_allclose(plant.positions(), 0.0, atol=2.0)
+    np.testing.assert_allclose(plant.positions(), open_pose_units(), atol=2.0)
     assert safe.faults & Fault.CANCELLED
 
 

@@ -172,10 +172,12 @@ class CanBridge:
         self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
         self.stats.sent += 1
 
-    def _receive_all(self, limit: int = 256) -> list[tuple[str, dict[str, float]]]:
+    def _receive_all(
+        self, limit: int = 256, first: Any = None
+    ) -> list[tuple[str, dict[str, float]]]:
         frames = []
-        for _ in range(limit):
-            message = self.bus.recv(timeout=0.0)
+        for k in range(limit):
+            message = first if k == 0 and first is not None else self.bus.recv(timeout=0.0)
             if message is None:
                 break
             self.stats.received += 1
@@ -196,11 +198,23 @@ class CanBridge:
                 self.safe.note_malformed()
         return frames
 
-    def service(self, now: float | None = None) -> None:
+    def service(self, now: float | None = None, *, block_s: float = 0.0) -> None:
         """Read and execute every waiting frame (MODE frames first), service the safe hand,
-        send status and heartbeat frames when due."""
+        send status and heartbeat frames when due.
+
+        Args:
+            now: the time (clock, s; default: read after any wait).
+            block_s: wait up to this long for the first frame, s (0: do not wait), but no
+                later than the next status frame is due.
+        """
+        first = None
+        if block_s > 0.0:
+            due = min(self._next_status, self._next_heartbeat) - self._clock()
+            wait = min(block_s, due)
+            if wait > 0.0:
+                first = self.bus.recv(timeout=wait)
         now = self._clock() if now is None else now
-        frames = self._receive_all()
+        frames = self._receive_all(first=first)
         # Stop, cancel and reset first: they win over motion commands of the same cycle.
         frames.sort(key=lambda f: f[0] != "MIA_MODE")
         refused_before = self.safe.stats.rejected
@@ -292,10 +306,22 @@ class CanBridge:
             },
         )
 
-    def start(self, period_s: float = 0.002) -> CanBridge:
-        """Service the bridge in a background thread every ``period_s`` s; return self."""
+    def start(self, period_s: float = 0.002, *, event_driven: bool = True) -> CanBridge:
+        """Service the bridge in a background thread; return self.
+
+        Event-driven (default), the thread blocks in the bus's ``recv`` and wakes as soon as
+        a frame arrives (else after ``period_s``, or when a status frame is due): a command is
+        forwarded without waiting for a polling tick, and an idle bridge costs no CPU time.
+        Otherwise it polls every ``period_s`` s.
+        """
         if self._thread is None:
-            self._thread = ServiceThread(self.service, period_s, name="can-bridge").start()
+            if event_driven:
+                thread = ServiceThread(
+                    lambda: self.service(block_s=period_s), 0.0, name="can-bridge"
+                )
+            else:
+                thread = ServiceThread(self.service, period_s, name="can-bridge")
+            self._thread = thread.start()
         return self
 
     def stop(self) -> None:

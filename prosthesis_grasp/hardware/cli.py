@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import argparse
 
+#: Default hand-over distance, m (as prosthesis_grasp.hardware.session.HANDOVER_START_M, kept
+#: here so that registering the command imports nothing heavy).
+HANDOVER_START_M = (0.0, 0.25, 0.0)
+
 __all__ = ["register"]
 
 
@@ -22,11 +26,28 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--object", default="cylinder_03", help="catalog object in the grasp")
     p.add_argument("--placement", choices=("held", "table"), default="held")
     p.add_argument(
+        "--handover",
+        type=float,
+        default=HANDOVER_START_M[1],
+        help="held: the object is handed over from this far out along the palm normal, m "
+        f"(default {HANDOVER_START_M[1]:g}; 0: in the grasp from the start)",
+    )
+    p.add_argument(
         "--policy",
         default=None,
-        help="policy loader 'module:function' (loader(session) -> policy); default scripted",
+        help="scripted (default), rule_based, close_at_goal, shipped (the trained policy, "
+        "once shipped) or a loader 'module:function' (loader(session) -> policy)",
     )
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--watchdog", type=float, default=0.2, help="command watchdog of the bridge, s (0.2)"
+    )
+    p.add_argument(
+        "--heartbeat-timeout",
+        type=float,
+        default=0.3,
+        help="controller heartbeat timeout of the bridge, s (0.3)",
+    )
     p.set_defaults(handler=_bridge)
 
 
@@ -40,12 +61,18 @@ def _bridge(args: argparse.Namespace) -> int:
     )
 
     config = SessionConfig(
-        plant=MujocoPlantConfig(object_name=args.object, placement=args.placement),
+        plant=MujocoPlantConfig(
+            object_name=args.object,
+            placement=args.placement,
+            handover_start_m=(0.0, args.handover, 0.0) if args.placement == "held" else (0, 0, 0),
+        ),
         can_interface=args.can,
         can_channel=args.channel,
         rate_hz=args.rate,
         mode=args.mode,
         seed=args.seed,
+        watchdog_timeout_s=args.watchdog,
+        heartbeat_timeout_s=args.heartbeat_timeout,
     )
     loader = load_policy(args.policy or DEFAULT_POLICY)
     with BridgeSession(config, loader) as session:

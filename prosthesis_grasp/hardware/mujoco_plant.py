@@ -6,11 +6,23 @@ Scene (world frame, m): a table top at ``z = TABLE_TOP_Z``; the hand fixed with 
 object's frame (its base) at the world ``x, y`` origin on the table. The hand is placed so that
 the object stands in its grasp: the object's axis runs along the palm's ``x`` axis, its surface
 ``clearance_m`` off the palm and its centre ``distal_offset_m`` beyond the grasp site towards the
-fingertips (as :func:`prosthesis_grasp.hands.measure.grip_force` places its probe).
+fingertips and ``radial_offset_m`` towards the thumb (as
+:func:`prosthesis_grasp.hands.measure.grip_force` places its probe: 2 cm proximal and 2 cm
+towards the little finger of the grasp site, where thumb and fingers close around a cylinder).
+A placement whose open hand enters the table is refused (ConfigError).
 
 Placements: ``table`` (the object on a free joint, standing on the table) or ``held`` (on a free
 joint and a soft weld to a mocap body, as if a person held it; the mocap can bring the object in
 from ``handover_start_m`` over ``handover_duration_s``).
+
+``table`` does not hold a preset grasp: the catalog cylinders weigh about 0.3 kg, and the index
+motor, which also turns the thumb into opposition, brings thumb and index onto the object
+0.1 s into a cylindrical closure with about 55 N each while the MRL is still on its way; the free
+cylinder tips (8 deg after 50 ms, about 40 deg at rest) and pushes the thumb back past its open
+pose. Measured with the elliptic cones (impratio 10): object placements 2 cm proximal to 4 cm
+distal, 3 and 15 mm clearance, grasp heights 7 and 9 cm, all motors at speed 30 or 90, the MRL
+closing first: at best (2 cm distal) a 10-12 deg tilt with the thumb off the object. The hand is
+fixed in this scene; a person would steady the object with the approach. Use ``held``.
 
 Firmware units <-> the model: position targets (motor units) go through the published
 transmissions (:func:`~prosthesis_grasp.hardware.transmission.units_to_rad`) to motor angles,
@@ -81,6 +93,7 @@ class MujocoPlantConfig:
         grasp_height_m: height of the grasp point (object axis level of the palm's grasp site)
             above the table top, m.
         distal_offset_m: object centre beyond the grasp site towards the fingertips, m.
+        radial_offset_m: object centre beyond the grasp site towards the thumb, m.
         clearance_m: gap between the palm and the object's surface, m.
         handover_start_m: for ``held``: where the object starts, world offset from its grasp
             position (m); zeros: already in place.
@@ -91,9 +104,6 @@ class MujocoPlantConfig:
         strain_counts_per_n: strain gauge counts per newton (the simulator's own figure, the
             same as :class:`~prosthesis_grasp.hardware.sim_hand.PlantConfig`'s).
         idle_current: current reading of a free motor, firmware units (0-1024).
-        max_catch_up_s: longest time one :meth:`MujocoHandPlant.step` simulates, s; the rest of
-            a longer step is dropped and added to ``MujocoHandPlant.dropped_s`` (real time goes
-            on while physics could not keep up).
         catalog_root: catalog folder (default: the shipped catalog).
     """
 
@@ -101,7 +111,8 @@ class MujocoPlantConfig:
     object_name: str | None = "cylinder_03"
     placement: str = "table"
     grasp_height_m: float = 0.07
-    distal_offset_m: float = 0.04
+    distal_offset_m: float = -0.02
+    radial_offset_m: float = -0.02
     clearance_m: float = 0.003
     handover_start_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     handover_delay_s: float = 0.5
@@ -109,7 +120,6 @@ class MujocoPlantConfig:
     camera: str | None = "picoflexx"
     strain_counts_per_n: float = 50.0
     idle_current: float = 20.0
-    max_catch_up_s: float = 0.1
     catalog_root: Path | None = None
 
     def __post_init__(self) -> None:
@@ -117,6 +127,7 @@ class MujocoPlantConfig:
         check_choice("placement", self.placement, PLACEMENTS)
         check_range("grasp_height_m", self.grasp_height_m, 0.0, 0.5, unit="m")
         check_range("distal_offset_m", self.distal_offset_m, -0.1, 0.1, unit="m")
+        check_range("radial_offset_m", self.radial_offset_m, -0.1, 0.1, unit="m")
         check_range("clearance_m", self.clearance_m, 0.0, 0.05, unit="m")
         start = as_array("handover_start_m", self.handover_start_m, (3,))
         if np.any(start != 0.0) and self.placement != "held":
@@ -132,7 +143,6 @@ class MujocoPlantConfig:
             check_choice("camera preset", self.camera, CAMERA_PRESETS)
         check_positive("strain_counts_per_n", self.strain_counts_per_n)
         check_range("idle_current", self.idle_current, 0.0, 1024.0)
-        check_positive("max_catch_up_s", self.max_catch_up_s, unit="s")
 
 
 def _min_jerk(s: float) -> float:
@@ -155,7 +165,6 @@ class MujocoHandPlant(HandPlant):
         hand_bodies: model names of the hand's links (for perception).
         grasp_point_hand: the object's grasp position in the palm frame, m.
         time: simulated time, s.
-        dropped_s: real time not simulated because a step exceeded ``max_catch_up_s``, s.
     """
 
     def __init__(self, config: MujocoPlantConfig | None = None) -> None:
@@ -176,7 +185,7 @@ class MujocoHandPlant(HandPlant):
         self.grasp_point_hand = (
             site.pos
             + site.rotation[:, 2] * (radius + cfg.clearance_m)
-            + np.array([0.0, cfg.distal_offset_m, 0.0])
+            + np.array([cfg.radial_offset_m, cfg.distal_offset_m, 0.0])
         )
         self.object_home = np.array([0.0, 0.0, TABLE_TOP_Z])
         grasp_world = self.object_home + np.array([0.0, 0.0, cfg.grasp_height_m])
@@ -228,6 +237,7 @@ class MujocoHandPlant(HandPlant):
         self._build_indices(scene.prefix)
         self._render_data = mujoco.MjData(self.model)
         self.reset()
+        self._check_open_hand_clears_the_table()
 
     # ------------------------------------------------------------------ set-up
 
@@ -262,6 +272,22 @@ class MujocoHandPlant(HandPlant):
         if self.config.placement == "held" and self._object_body is not None:
             self._mocap_id = int(model.body("object_mocap").mocapid[0])
 
+    def _check_open_hand_clears_the_table(self) -> None:
+        """Raise ConfigError if a hand geom of the open hand touches the table."""
+        table = self.model.geom("table").id
+        n = self.data.ncon
+        pairs = self.data.contact.geom[:n]
+        hit = ((pairs[:, 0] == table) & self._hand_geom[pairs[:, 1]]) | (
+            (pairs[:, 1] == table) & self._hand_geom[pairs[:, 0]]
+        )
+        if np.any(hit):
+            depth = float(-np.min(self.data.contact.dist[:n][hit]))
+            raise ConfigError(
+                f"the open hand reaches {depth * 1000:.1f} mm into the table at grasp_height_m "
+                f"{self.config.grasp_height_m:g} m (radial_offset_m "
+                f"{self.config.radial_offset_m:g} m); raise grasp_height_m by at least that"
+            )
+
     # ------------------------------------------------------------------ HandPlant
 
     def reset(self) -> None:
@@ -278,7 +304,6 @@ class MujocoHandPlant(HandPlant):
             self._index_sign = 1.0
             self._remainder = 0.0
             self.time = 0.0
-            self.dropped_s = 0.0
             self._place_object(0.0)
             self.data.ctrl[:] = self._motors.servo_targets()
             mujoco.mj_forward(self.model, self.data)
@@ -333,18 +358,20 @@ class MujocoHandPlant(HandPlant):
             self.model.actuator_forcerange[:] = self._nominal_forcerange * scale
 
     def step(self, dt: float) -> None:
-        """Advance by ``dt`` s of real time in physics steps of the model's timestep; a step
-        longer than ``max_catch_up_s`` is cut (the rest counted in :attr:`dropped_s`)."""
+        """Advance by ``dt`` s in physics steps of the model's timestep (the remainder carried
+        to the next call). The whole ``dt`` is simulated; the firmware caps its real-time
+        catch-up (:class:`~prosthesis_grasp.hardware.sim_hand.SimulatedMiaFirmware`)."""
         dt = check_positive("dt", dt, unit="s", allow_zero=True)
         with self.lock:
-            if dt > self.config.max_catch_up_s:
-                self.dropped_s += dt - self.config.max_catch_up_s
-                dt = self.config.max_catch_up_s
             h = float(self.model.opt.timestep)
             total = self._remainder + dt
             n = int(np.floor(total / h + 1e-9))
             self._remainder = total - n * h
-            for _ in range(n):
+        # The lock is taken per physics step, not for the whole catch-up: a reader (the
+        # loop's camera snapshot, the firmware's stream) waits one step at most, even when the
+        # stepping thread is preempted mid-way.
+        for _ in range(n):
+            with self.lock:
                 self._physics_step(h)
 
     def _physics_step(self, h: float) -> None:

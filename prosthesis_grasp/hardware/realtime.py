@@ -5,17 +5,25 @@ Cycle ``k`` is released at ``t0 + k / rate_hz`` (absolute deadlines, no drift). 
 receives a :class:`Tick`; each later stage receives the previous stage's output. A cycle that
 ends after its deadline (the next release) is an overrun; releases already missed are skipped
 and counted, so the loop never runs a burst of late cycles.
+
+Garbage collection: with ``gc_control`` the loop collects and freezes the heap it starts with
+(``gc.freeze``: the long-lived objects of the set-up leave the collector's scans), disables the
+automatic collector while it runs and collects the young generation in each cycle's slack
+instead, when at least ``gc_slack_s`` remain before the next release; a pause of the automatic
+collector can otherwise land inside a stage at any time.
 """
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_positive
 from prosthesis_grasp.errors import ConfigError
@@ -55,7 +63,14 @@ class LatencyStats:
 @dataclass(frozen=True)
 class LoopStats:
     """Result of a run: cycles run, overruns, skipped releases, per-stage latency, the cycle's
-    end-to-end latency (release to last stage done, s) and release jitter (s)."""
+    end-to-end latency (release to last stage done, s) and release jitter (s).
+
+    Attributes:
+        releases: each cycle's release time (clock, s), in order.
+        end_to_end_samples: each cycle's end-to-end latency, s.
+        overrun_stages: for the overrun cycles, how often each stage was the slowest one.
+        gc_collections: young-generation collections the loop ran in its slack (gc_control).
+    """
 
     cycles: int
     overruns: int
@@ -63,6 +78,10 @@ class LoopStats:
     stages: dict[str, LatencyStats]
     end_to_end: LatencyStats
     jitter: LatencyStats
+    releases: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    end_to_end_samples: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    overrun_stages: dict[str, int] = field(default_factory=dict)
+    gc_collections: int = 0
 
 
 class RealtimeLoop:
@@ -73,6 +92,9 @@ class RealtimeLoop:
         rate_hz: cycles per second (50 Hz by default).
         clock: monotonic time source, s (injectable).
         sleep: sleep function, s (injectable; a fake clock's sleep advances it).
+        gc_control: freeze the set-up heap, turn the automatic garbage collector off during a
+            run and collect the young generation in the slack (module docstring).
+        gc_slack_s: least time left before the next release for a slack collection, s.
     """
 
     def __init__(
@@ -82,6 +104,8 @@ class RealtimeLoop:
         rate_hz: float = DEFAULT_RATE_HZ,
         clock: Callable[[], float] = time.perf_counter,
         sleep: Callable[[float], None] = time.sleep,
+        gc_control: bool = False,
+        gc_slack_s: float = 0.005,
     ) -> None:
         if len(stages) == 0:
             raise ConfigError("a loop needs at least one stage; got none")
@@ -96,6 +120,8 @@ class RealtimeLoop:
         self.period = 1.0 / self.rate_hz
         self._clock = clock
         self._sleep = sleep
+        self.gc_control = gc_control
+        self.gc_slack_s = check_positive("gc_slack_s", gc_slack_s, unit="s", allow_zero=True)
         self.last_output: Any = None
 
     def run(
@@ -117,10 +143,28 @@ class RealtimeLoop:
             raise ConfigError(f"n_cycles must be >= 0; got {n_cycles}")
         if duration_s is not None:
             check_positive("duration_s", duration_s, unit="s", allow_zero=True)
+        if not self.gc_control:
+            return self._run(n_cycles, duration_s, until)
+        was_enabled = gc.isenabled()
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            return self._run(n_cycles, duration_s, until)
+        finally:
+            gc.unfreeze()
+            if was_enabled:
+                gc.enable()
+
+    def _run(
+        self, n_cycles: int | None, duration_s: float | None, until: Callable[[], bool] | None
+    ) -> LoopStats:
         per_stage: dict[str, list[float]] = {name: [] for name, _ in self.stages}
         e2e: list[float] = []
         jitter: list[float] = []
-        overruns = skipped = cycles = 0
+        releases: list[float] = []
+        slowest: dict[str, int] = {}
+        overruns = skipped = cycles = collections = 0
         t0 = self._clock()
         k = 0
         while n_cycles is None or cycles < n_cycles:
@@ -134,18 +178,26 @@ class RealtimeLoop:
             start = self._clock()
             jitter.append(max(0.0, start - release))
             value: Any = Tick(k, release)
+            releases.append(release)
             before = start
+            worst, worst_name = -1.0, ""
             for name, stage in self.stages:
                 value = stage(value)
                 after = self._clock()
                 per_stage[name].append(after - before)
+                if after - before > worst:
+                    worst, worst_name = after - before, name
                 before = after
             self.last_output = value
             e2e.append(before - release)
             cycles += 1
             deadline = release + self.period
+            if self.gc_control and deadline - before >= self.gc_slack_s:
+                gc.collect(0)
+                collections += 1
             if before > deadline:
                 overruns += 1
+                slowest[worst_name] = slowest.get(worst_name, 0) + 1
                 next_k = math.floor((before - t0) / self.period) + 1
                 skipped += next_k - (k + 1)
                 k = next_k
@@ -160,4 +212,8 @@ class RealtimeLoop:
             stages={name: LatencyStats.of(v) for name, v in per_stage.items()},
             end_to_end=LatencyStats.of(e2e),
             jitter=LatencyStats.of(jitter),
+            releases=np.asarray(releases, float),
+            end_to_end_samples=np.asarray(e2e, float),
+            overrun_stages=slowest,
+            gc_collections=collections,
         )

@@ -4,7 +4,9 @@ loss, and latched stop and cancel that always win.
 :class:`SafeHand` wraps a :class:`~prosthesis_grasp.hardware.interface.HandInterface`. Position
 targets are clamped to the motor limits and reached through a ramp no faster than the slew
 limit, advanced in :meth:`SafeHand.service`. With no valid command for ``watchdog_timeout_s``
-(or no heartbeat for ``heartbeat_timeout_s``) the hand holds or opens and a fault is latched.
+while streaming targets (or no heartbeat for ``heartbeat_timeout_s``) the hand holds or opens
+and a fault is latched; a preset grasp, which the firmware completes by itself, disarms the
+command watchdog until the next streamed target.
 ``stop`` (hold: every motor's speed set to 0, as Prensilia's driver pauses,
 ``mia_hand_driver/src/cpp_driver.cpp`` pause) and ``cancel`` (open) latch until :meth:`reset`;
 while latched every motion command is refused and counted.
@@ -23,6 +25,7 @@ from numpy.typing import NDArray
 from prosthesis_grasp._checks import as_array, check_choice, check_positive
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.hardware.interface import HandInterface, HandState
+from prosthesis_grasp.hardware.presets import open_pose_units
 from prosthesis_grasp.hardware.transmission import (
     MAX_SPEED_UNITS,
     MOTOR_NAMES,
@@ -32,9 +35,6 @@ from prosthesis_grasp.hardware.transmission import (
 )
 
 __all__ = ["Fault", "SafeHand", "SafetyConfig", "SafetyStats"]
-
-#: The open pose, motor units (thumb, mrl, index).
-OPEN_POSE_UNITS = np.zeros(3)
 
 
 class Fault(enum.IntFlag):
@@ -204,7 +204,7 @@ class SafeHand(HandInterface):
 
     def _open(self) -> None:
         self._start_ramps()
-        self._desired[:] = OPEN_POSE_UNITS
+        self._desired[:] = open_pose_units()
         self._speed_mode[:] = False
 
     # ------------------------------------------------------------------ commands
@@ -220,7 +220,7 @@ class SafeHand(HandInterface):
     def _start_ramps(self) -> None:
         """Start each idle ramp at the measured position (the open pose if none yet)."""
         measured = self.hand.state().positions
-        start = np.where(np.isfinite(measured), measured, OPEN_POSE_UNITS)
+        start = np.where(np.isfinite(measured), measured, open_pose_units())
         self._ramp = np.where(np.isfinite(self._ramp), self._ramp, start)
 
     def set_motor_position(self, motor: str, position: int) -> None:
@@ -271,11 +271,21 @@ class SafeHand(HandInterface):
             self.hand.set_finger_force(motor, force)
 
     def grasp(self, grasp: str, action: str = "close", percent: int = 100) -> None:
-        """Forward a preset grasp to the hand's firmware (its presets stay inside the limits)."""
+        """Forward a preset grasp to the hand's firmware (its presets stay inside the limits).
+
+        A preset is one command that the firmware carries out to the end on its own, not a
+        stream of set-points, so it disarms the command watchdog (the next streamed target arms
+        it again); heartbeat supervision still guards the controller. Were the watchdog left
+        armed, it would hold the hand ``watchdog_timeout_s`` after the command, before the
+        slowest motor (the thumb, 0.5 s for a full closure) gets there.
+        """
         if self._accept(f"grasp {grasp} {action}", self._clock()):
+            self._last_command = None
             self._desired[:] = np.nan
             self._ramp[:] = np.nan
             self._sent[:] = np.nan
+            self._speed_mode[:] = False
+            self._speeds[:] = 0.0
             self.hand.grasp(grasp, action, percent)
 
     def set_stream(self, stream: str, on: bool) -> None:

@@ -18,11 +18,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from prosthesis_grasp._checks import as_array, check_choice, check_positive, check_range
+from prosthesis_grasp._checks import as_array, check_positive, check_range
 from prosthesis_grasp.errors import ConfigError, ProtocolError
 from prosthesis_grasp.hardware.interface import HandInterface, HandState, ServiceThread
+from prosthesis_grasp.hardware.presets import open_pose_units, preset_targets
 from prosthesis_grasp.hardware.serial_protocol import (
-    GRASP_CODES,
     STREAM_CODES,
     AnalogReply,
     Command,
@@ -53,7 +53,6 @@ from prosthesis_grasp.hardware.transmission import (
 from prosthesis_grasp.hardware.transport import Transport
 
 __all__ = [
-    "PRESET_POSES",
     "FirstOrderPlant",
     "HandPlant",
     "PlantConfig",
@@ -61,30 +60,6 @@ __all__ = [
     "SimulatedMiaFirmware",
     "preset_targets",
 ]
-
-#: Closed pose of each preset grasp, motor units (thumb, mrl, index). The simulator's own choice
-#: (Prensilia does not publish its presets): a negative index opposes the thumb (cylindrical,
-#: pinch, spherical, tridigital), a positive index gives the lateral grasp (MIA_HAND.md).
-PRESET_POSES: dict[str, tuple[int, int, int]] = {
-    "cylindrical": (200, 230, -230),
-    "lateral": (150, 255, 200),
-    "pinch": (160, 0, -170),
-    "spherical": (170, 200, -200),
-    "tridigital": (160, 170, -170),
-}
-#: The open pose, motor units.
-OPEN_POSE: tuple[int, int, int] = (0, 0, 0)
-
-
-def preset_targets(grasp: str, action: str, percent: int = 100) -> NDArray[np.float64]:
-    """Return the motor targets (units) of a preset grasp command: the closed pose (``close``),
-    the open pose (``open``) or ``percent`` of the way from open to closed (``partial``)."""
-    check_choice("grasp", grasp, GRASP_CODES)
-    check_choice("grasp action", action, ("close", "open", "partial"))
-    closed = np.array(PRESET_POSES[grasp], float)
-    opened = np.array(OPEN_POSE, float)
-    fraction = {"close": 1.0, "open": 0.0}.get(action, percent / 100.0)
-    return np.rint(opened + fraction * (closed - opened))
 
 
 class HandPlant(ABC):
@@ -229,11 +204,11 @@ class FirstOrderPlant(HandPlant):
 
     def reset(self) -> None:
         """Open pose, at rest, position mode, full force."""
-        self._pos = np.array(OPEN_POSE, float)
+        self._pos = open_pose_units()
         self._vel = np.zeros(3)  # units/s
         self._force = np.zeros(3)  # N
         self._mode = _MotorMode()
-        self._mode.position[:] = OPEN_POSE
+        self._mode.position[:] = self._pos
         self.time = 0.0
 
     def set_position_target(self, motor: str, position: float, speed: float = 90.0) -> None:
@@ -342,6 +317,9 @@ class SimulatedMiaFirmware:
         stream_period_s: time between stream lines, s (100 Hz by default; the simulator's
             choice, the real hand's rate is not published).
         clock: monotonic time source, s.
+        max_step_s: longest plant step one :meth:`service` takes, s: after a longer stall of
+            the service thread the rest is not simulated but added to :attr:`dropped_s` (real
+            time went on while the physics could not keep up; no burst of catch-up steps).
     """
 
     def __init__(
@@ -351,8 +329,12 @@ class SimulatedMiaFirmware:
         *,
         stream_period_s: float = 0.01,
         clock: Callable[[], float] = time.monotonic,
+        max_step_s: float = 0.1,
     ) -> None:
         self.plant = plant
+        self._max_step = check_positive("max_step_s", max_step_s, unit="s")
+        #: Real time not simulated because a service stall exceeded ``max_step_s``, s.
+        self.dropped_s = 0.0
         self._transport = transport
         self._period = check_positive("stream_period_s", stream_period_s, unit="s")
         self._clock = clock
@@ -371,11 +353,18 @@ class SimulatedMiaFirmware:
     def service(self, now: float | None = None) -> None:
         """Step the plant, execute commands, send due stream lines."""
         with self._lock:
+            given = now is not None
             now = self._clock() if now is None else now
             if self._last_step is not None and now > self._last_step:
-                self.plant.step(now - self._last_step)
+                dt = now - self._last_step
+                if dt > self._max_step:
+                    self.dropped_s += dt - self._max_step
+                    dt = self._max_step
+                self.plant.step(dt)
             self._last_step = now if self._last_step is None else max(now, self._last_step)
             data = self._transport.read_available()
+            # Logged at the read (after the plant's catch-up), never before the bytes came.
+            received = self._clock() if data and not given else now
             for line in self._framer.feed(data) if data else []:
                 try:
                     command = parse_command(line)
@@ -384,7 +373,7 @@ class SimulatedMiaFirmware:
                     self.last_error = str(exc)
                     continue
                 self.commands += 1
-                self.log.append((now, command))
+                self.log.append((received, command))
                 self._execute(command)
             if now >= self._next_stream:
                 self._next_stream = now + self._period
@@ -422,10 +411,30 @@ class SimulatedMiaFirmware:
         if out:
             self._transport.write(b"".join(out))
 
-    def start(self, period_s: float = 0.001) -> SimulatedMiaFirmware:
-        """Serve in a background thread every ``period_s`` s; return self."""
+    def start(self, period_s: float = 0.001, *, block_s: float = 0.005) -> SimulatedMiaFirmware:
+        """Serve in a background thread; return self.
+
+        With a transport that can wait for input (``wait_readable``, as
+        :class:`~prosthesis_grasp.hardware.transport.FdTransport`) and ``block_s > 0``, the
+        thread sleeps until a command arrives, the next stream line is due, or ``block_s``
+        passes, whichever is first (the plant catches up on the elapsed time at each
+        service); otherwise it polls every ``period_s`` s.
+        """
         if self._thread is None:
-            self._thread = ServiceThread(self.service, period_s, name="mia-firmware").start()
+            wait = getattr(self._transport, "wait_readable", None)
+            if wait is not None and block_s > 0.0:
+
+                def serve() -> None:
+                    due = self._next_stream - self._clock()
+                    timeout = min(block_s, due)
+                    if timeout > 0.0:
+                        wait(timeout)
+                    self.service()
+
+                thread = ServiceThread(serve, 0.0, name="mia-firmware")
+            else:
+                thread = ServiceThread(self.service, period_s, name="mia-firmware")
+            self._thread = thread.start()
         return self
 
     def stop(self) -> None:

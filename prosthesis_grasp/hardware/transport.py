@@ -7,6 +7,7 @@ has arrived (possibly nothing), so one thread can service a driver at a fixed ra
 from __future__ import annotations
 
 import os
+import select
 import threading
 import tty
 from typing import Protocol, runtime_checkable
@@ -112,6 +113,17 @@ class FdTransport:
                 except OSError as exc:
                     raise HardwareError(f"write to descriptor {self._fd} failed: {exc}") from exc
                 view = view[sent:]
+
+    def wait_readable(self, timeout_s: float) -> bool:
+        """Wait up to ``timeout_s`` seconds for input; return whether some is waiting (also
+        ``False`` once closed)."""
+        if self._closed:
+            return False
+        try:
+            ready, _, _ = select.select([self._fd], [], [], max(0.0, timeout_s))
+        except (OSError, ValueError):  # closed meanwhile by another thread
+            return False
+        return bool(ready)
 
     def read_available(self) -> bytes:
         """Return what has arrived (non-blocking; ``b""`` if nothing)."""

@@ -32,8 +32,9 @@ __all__ = [
 #: Masses (kg) of the supported YCB objects, from the object table of Calli et al., "The YCB
 #: Object and Model Set: Towards Common Benchmarks for Manipulation Research", ICAR 2015
 #: (Table 1, also Calli et al., IEEE RAM 2015). Only objects whose mass is stated there and
-#: that fit a hand are listed (the 102 mm master chef can is wider than the 0.10 m default
-#: aperture and is left out).
+#: that fit a hand are listed (the 102 mm master chef can is wider than the Mia's 0.105 m
+#: aperture and is left out). NOT YET CHECKED against the published table: entered from the
+#: paper as recalled, without a copy at hand; verify before quoting (tracked in the issue note).
 YCB_MASSES: dict[str, float] = {
     "cracker_box": 0.411,
     "sugar_box": 0.514,

@@ -3,8 +3,10 @@
 ``make test`` runs ``pytest`` over ``tests/`` only, so the notebooks are executed here with
 nbclient (``pytest --nbmake notebooks`` does the same job by hand). Each notebook runs in its own
 kernel whose working directory is a temporary folder; the test also checks the notebook is stored
-with its outputs cleared, that every code cell follows a markdown cell, that it shows at least
-one figure, and that running it wrote nothing into the repository's data folders.
+with its outputs cleared, that every code cell follows a markdown cell, that it shows its figures
+inline (at least one; the quick start and training notebooks every plot they draw), that it
+printed what it must (an episode's outcome; the shipped policy's evaluation or a plain statement
+that none is shipped), and that running it wrote nothing into the repository's data folders.
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ def _snapshot() -> dict[str, tuple[int, int]]:
             if not path.is_file():
                 continue
             stat = path.stat()
-        files[str(path.relative_to(REPO))] = (stat.st_size, stat.st_mtime_ns)
+            files[str(path.relative_to(REPO))] = (stat.st_size, stat.st_mtime_ns)
     return files
 
 
@@ -53,15 +55,53 @@ def _first_error(notebook: nbformat.NotebookNode) -> str:
     return ""
 
 
-def test_the_six_notebooks_exist() -> None:
+def _stream_text(notebook: nbformat.NotebookNode) -> str:
+    """Everything an executed notebook printed (stdout and stderr streams)."""
+    return "".join(
+        output.get("text", "")
+        for cell in notebook.cells
+        for output in cell.get("outputs", [])
+        if output.get("output_type") == "stream"
+    )
+
+
+def _shipped_policy_present() -> bool:
+    return (REPO / "prosthesis_grasp" / "policies" / "shipped" / "model.zip").is_file()
+
+
+#: What each notebook must print, whatever else it shows: the quick start an episode's outcome;
+#: the training notebook a finished smoke run, and either the shipped policy's evaluation or a
+#: plain statement that none is shipped (never a silent substitute).
+EXPECTED_OUTPUT = {
+    "00_quick_start": lambda: [
+        r"\d+ steps \(\d+\.\d+ s\): outcome '\w+'",
+        r"\d+ observed, \d+ imagined, \d+ padding rows",
+        r"outcome taxonomy: success",
+    ],
+    "07_training_and_evaluation": lambda: [
+        r"trained \d+ steps in",
+        r"shipped policy: .*model\.zip" if _shipped_policy_present() else r"NO SHIPPED POLICY",
+        r"removed .* \| exists: False",
+    ],
+}
+
+
+#: Fewest inline figures a notebook must show (every plot it draws; a backend switched away from
+#: inline would drop some silently). Others: at least one.
+MIN_FIGURES = {"00_quick_start": 5, "07_training_and_evaluation": 3}
+
+
+def test_the_notebooks_exist() -> None:
     names = [p.name for p in NOTEBOOKS]
     for expected in (
+        "00_quick_start.ipynb",
         "01_hand_model.ipynb",
         "02_trajectories.ipynb",
         "03_objects.ipynb",
         "04_point_clouds.ipynb",
         "05_emg.ipynb",
         "06_hardware_in_the_loop.ipynb",
+        "07_training_and_evaluation.ipynb",
     ):
         assert expected in names, f"{expected} missing from {NOTEBOOK_DIR}; found {names}"
 
@@ -118,7 +158,11 @@ def test_notebook_runs_top_to_bottom(path: Path, tmp_path: Path) -> None:
         for cell in notebook.cells
         for output in cell.get("outputs", [])
     )
-    assert figures >= 1, f"{path.name} showed no figure inline"
+    wanted = MIN_FIGURES.get(path.stem, 1)
+    assert figures >= wanted, f"{path.name} showed {figures} figures inline; expected {wanted}"
+    printed = _stream_text(notebook)
+    for pattern in EXPECTED_OUTPUT.get(path.stem, lambda: [])():
+        assert re.search(pattern, printed), f"{path.name} did not print {pattern!r}"
     after = _snapshot()
     changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
     assert not changed, f"{path.name} wrote into the repository: {changed}"

@@ -21,9 +21,6 @@ def plot_trace(trace: TriggerTrace, out: str | Path, title: str = "EMG trigger")
     decoded commands; detector statistics (V^2, log scale) with their thresholds and the active
     stretches; the trigger state with every transition labelled.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     t = trace.time_s

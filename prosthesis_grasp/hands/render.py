@@ -58,9 +58,6 @@ def render_presets(
 
 def save_preset_grid(spec: HandSpec, path: str | Path, *, columns: int = 3) -> Path:
     """Write a titled grid of :func:`render_presets` images to ``path`` (PNG); return it."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     images = render_presets(spec)

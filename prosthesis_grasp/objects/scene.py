@@ -186,9 +186,6 @@ def render_grid(
     Raises:
         ConfigError: no object given or ``columns``/``size`` below 1.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import mujoco
 

@@ -97,9 +97,6 @@ def markdown_report(meta: Mapping[str, Any], summary: Mapping[str, Any]) -> str:
 
 def plot_per_object(summary: Mapping[str, Any], path: Path, title: str) -> Path:
     """Plot the success rate of each object (bars coloured by category); return ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     per_object = summary["per_object"]
@@ -182,9 +179,6 @@ def plot_learning_curve(monitor_dir: Path, path: Path, window: int = 50) -> Path
     Raises:
         DataFormatError: the monitor logs cannot be read (see :func:`read_monitor_logs`).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     logs = read_monitor_logs(monitor_dir)

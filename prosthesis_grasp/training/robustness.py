@@ -125,9 +125,6 @@ def robustness_sweep(
 
 
 def _plot(rows: list[dict[str, Any]], path: Path, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     labels = [row["condition"] for row in rows]

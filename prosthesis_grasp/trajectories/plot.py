@@ -44,9 +44,6 @@ def plot_trajectories(
     Returns:
         The path written.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     items = list(trajectories)

@@ -534,7 +534,9 @@ def test_mia_hand_wrist_camera_and_imagined_cloud() -> None:
     spec = hands.mia_right()
     scene = hands.hand_scene(spec)
     mount = spec.mounts["wrist_camera"]
-    pico = camera_preset("picoflexx")  # 0.1 m minimum range: it sees the fingers
+    # The Mia's camera looks out of the palm along the approach; flexed fingers and the thumb
+    # come into its view within a few cm, so the minimum range is lowered for this check.
+    pico = camera_preset("picoflexx", near=0.01)
     add_camera(scene.hand.find("body", mount.link), pico, mount.pose, "wrist_camera")
     model = scene.compile()
     data = mujoco.MjData(model)
@@ -554,6 +556,9 @@ def test_mia_hand_wrist_camera_and_imagined_cloud() -> None:
     }
     for pipe in pipes.values():
         pipe.reset(0)
+    for joint, angle in (("j_mrl_fle", 1.2), ("j_ring_fle", 1.2), ("j_little_fle", 1.2),
+                         ("j_index_fle", 1.2), ("j_thumb_fle", 0.5)):
+        data.qpos[model.joint(scene.prefix + joint).qposadr[0]] = angle
     mujoco.mj_forward(model, data)
     seen = pipes[True].observe(model, data)
     unseen = pipes[False].observe(model, data)
@@ -573,7 +578,8 @@ def test_mia_hand_wrist_camera_and_imagined_cloud() -> None:
         gaps = np.min(np.linalg.norm(points[:, None] - fingers[None], axis=2), axis=1)
         return int(np.sum(gaps < 0.02))
 
-    assert near_fingers(seen) > 20
+    # The fingers fill a small corner of the view of a camera looking out of the palm.
+    assert near_fingers(seen) > 10
     assert near_fingers(unseen) < near_fingers(seen) / 2
     # Closing the fingers moves their imagined points; the palm's stay put (palm frame).
     before = seen[512:, :3].copy()

@@ -79,6 +79,16 @@ class CompiledScene:
 def _add_table(arena: mjcf.RootElement) -> None:
     arena.asset.add(
         "texture",
+        name="skybox",
+        type="skybox",
+        builtin="gradient",
+        rgb1=(0.55, 0.65, 0.75),
+        rgb2=(0.95, 0.95, 0.95),
+        width=256,
+        height=256,
+    )
+    arena.asset.add(
+        "texture",
         name="wood",
         type="2d",
         builtin="flat",
@@ -154,7 +164,7 @@ def build_scene(
     )
     # A fixed scene camera for rgb_array renders, looking at the table centre.
     arena.worldbody.add(
-        "camera", name="scene", pos=(0.9, -0.9, 0.75), xyaxes=(0.707, 0.707, 0.0, -0.35, 0.35, 0.87)
+        "camera", name="scene", pos=(0.5, -0.5, 0.42), xyaxes=(0.707, 0.707, 0.0, -0.35, 0.35, 0.87)
     )
     _add_table(arena)
     mount = spec.mounts["wrist_camera"]

@@ -495,8 +495,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
             )
             approach = np.asarray(trajectory.times) <= trajectory.events["goal"]
             rotations = quat_to_matrix(np.asarray(trajectory.quaternions)[approach])
+            # Only the rotations' z rows are needed: the points' world heights.
             heights = (
-                np.einsum("tij,mj->tmi", rotations, points)[..., 2]
+                rotations[:, 2, :] @ points.T
                 + np.asarray(trajectory.positions)[approach, 2][:, None]
             )
             clearance = float(heights.min()) - table_height

@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 from abc import ABC, abstractmethod
 from collections.abc import Iterator, Sequence
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -204,6 +205,98 @@ class RayCastDepthBackend(DepthBackend):
         flat[(self._geomid < 0) | (flat > self.max_depth)] = 0.0
 
 
+#: One OpenGL context per process and image size, shared by every depth renderer: measured with
+#: llvmpipe, each context costs about 80 MB, and an environment caches one scene (so one
+#: renderer) per object and scale - 8.5 GB per training worker when each had its own context.
+_SHARED_CONTEXTS: dict[tuple[int, int], Any] = {}
+
+
+class _DepthRenderer:
+    """MuJoCo's offscreen depth rendering (as ``mujoco.Renderer`` does it) on a shared context.
+
+    Each model gets its own ``MjrContext`` (its meshes and textures, 2 MB at 64 x 48), all in
+    the process's one OpenGL context of that size. The offscreen buffer is sized to the image
+    and not multisampled (multisampling would average depths across edges).
+    """
+
+    def __init__(self, model: mujoco.MjModel, height: int, width: int) -> None:
+        key = (width, height)
+        if key not in _SHARED_CONTEXTS:
+            _SHARED_CONTEXTS[key] = mujoco.GLContext(width, height)
+        self._gl = _SHARED_CONTEXTS[key]
+        self._gl.make_current()
+        visual = model.vis
+        quality = visual.quality
+        saved = (
+            visual.global_.offwidth,
+            visual.global_.offheight,
+            quality.offsamples,
+            quality.shadowsize,
+        )
+        visual.global_.offwidth, visual.global_.offheight = width, height
+        # No multisampling, and no shadow map: a depth image needs neither, and the default
+        # 4096 x 4096 shadow map alone is 64 MB once touched.
+        quality.offsamples = 0
+        quality.shadowsize = 0
+        try:
+            # The smallest font atlas: a depth image draws no text.
+            self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50.value)
+        finally:
+            (
+                visual.global_.offwidth,
+                visual.global_.offheight,
+                quality.offsamples,
+                quality.shadowsize,
+            ) = saved
+        self._context.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self._model = model
+        self.scene = mujoco.MjvScene(model=model, maxgeom=10_000)
+        for flag in ("mjRND_SHADOW", "mjRND_REFLECTION", "mjRND_SKYBOX", "mjRND_FOG", "mjRND_HAZE"):
+            self.scene.flags[getattr(mujoco.mjtRndFlag, flag)] = False
+        # Segment colours make the depth more accurate far away (as mujoco.Renderer does).
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        self._camera = mujoco.MjvCamera()
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._perturb = mujoco.MjvPerturb()
+        extent = model.stat.extent
+        zfar = np.float32(model.vis.map.zfar * extent)
+        znear = np.float32(model.vis.map.znear * extent)
+        c_coef = -(zfar + znear) / (zfar - znear)
+        d_coef = -(np.float32(2) * zfar * znear) / (zfar - znear)
+        # Reversed-Z perspective (mjDEPTH_ZEROFAR), as in mujoco.Renderer.
+        self._c = np.float64(np.float32(-0.5) * c_coef - np.float32(0.5))
+        self._d = np.float64(np.float32(-0.5) * d_coef)
+
+    def update_scene(self, data: mujoco.MjData, camera_id: int, option: mujoco.MjvOption) -> None:
+        self._camera.fixedcamid = camera_id
+        mujoco.mjv_updateScene(
+            self._model,
+            data,
+            option,
+            self._perturb,
+            self._camera,
+            mujoco.mjtCatBit.mjCAT_ALL.value,
+            self.scene,
+        )
+
+    def render_depth(self, out: NDArray[np.float32]) -> None:
+        """Render into ``out`` (float32, metric depth along the optical axis, m)."""
+        self._gl.make_current()
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._context)
+        mujoco.mjr_render(self._rect, self.scene, self._context)
+        mujoco.mjr_readPixels(None, out, self._rect, self._context)
+        # OpenGL's rows run bottom-up; images run top-down.
+        out[:] = (self._d / (out[::-1].astype(np.float64) + self._c)).astype(np.float32)
+
+    def close(self) -> None:
+        if self._context is not None:
+            self._gl.make_current()
+            self._context.free()
+            self._context = None
+
+
 class GLDepthBackend(DepthBackend):
     """Depth from MuJoCo's OpenGL renderer (``mujoco.Renderer``; ``MUJOCO_GL=egl`` headless).
 
@@ -228,12 +321,8 @@ class GLDepthBackend(DepthBackend):
         # Depth read back at the far plane (float32 rounding) means "nothing there".
         self._background = np.float32(far_plane * (1.0 - 1e-4))
 
-    def _make_renderer(self) -> mujoco.Renderer:
-        renderer = mujoco.Renderer(self.model, self.intrinsics.height, self.intrinsics.width)
-        renderer.enable_depth_rendering()
-        for flag in ("mjRND_SHADOW", "mjRND_REFLECTION", "mjRND_SKYBOX", "mjRND_FOG", "mjRND_HAZE"):
-            renderer.scene.flags[getattr(mujoco.mjtRndFlag, flag)] = False
-        return renderer
+    def _make_renderer(self) -> _DepthRenderer:
+        return _DepthRenderer(self.model, self.intrinsics.height, self.intrinsics.width)
 
     def _render(self, data, pos, rot, out) -> None:
         if self._renderer is None:
@@ -245,7 +334,7 @@ class GLDepthBackend(DepthBackend):
             gl_camera.pos[:] = pos
             gl_camera.forward[:] = forward
             gl_camera.up[:] = up
-        renderer.render(out=self._depth32)
+        renderer.render_depth(self._depth32)
         np.copyto(out, self._depth32)
         out[(self._depth32 >= self._background) | (out > self.max_depth)] = 0.0
 

@@ -212,8 +212,15 @@ def load_shipped_policy(session: BridgeSession) -> Policy:
         PolicyNotFoundError: no policy has been shipped.
         ConfigError: the policy's observations or actions do not fit the bridge.
     """
+    import torch
+
     from prosthesis_grasp.policies.loading import load_policy
 
+    # One intra-op thread: the loop's other stages and the simulated hand share the cores, and
+    # torch's default thread pool then contends with them (measured: the policy stage took
+    # 35 ms median with the default threads while another job ran, against 0.8 ms on one
+    # thread in bench/policy.py).
+    torch.set_num_threads(1)
     loaded = load_policy()
     space = loaded.model.observation_space
     try:

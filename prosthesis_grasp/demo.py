@@ -65,14 +65,25 @@ def run_demo(out: Path, *, episodes: int = 10, seeds: int = 1, video: bool = Tru
         agents.append(("shipped", {}))
     except PolicyNotFoundError as exc:
         print(f"note: {exc}\n      evaluating the scripted baselines only")
-    agents += [("rule_based", {"baseline": "rule_based"}),
-               ("close_at_goal", {"baseline": "close_at_goal"})]
-    rows = ["| agent | split | episodes | success | miss | push | drop | table | early close |"
-            " timeout | time to grasp (s) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    agents += [
+        ("rule_based", {"baseline": "rule_based"}),
+        ("close_at_goal", {"baseline": "close_at_goal"}),
+    ]
+    rows = [
+        "| agent | split | episodes | success | miss | push | drop | table | early close |"
+        " timeout | time to grasp (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for name, kwargs in agents:
         for split in ("seen", "unseen"):
-            result = evaluate(out / name / split, split=split, episodes=episodes, seeds=seeds,
-                              env_overrides=DEMO_ENV, **kwargs)
+            result = evaluate(
+                out / name / split,
+                split=split,
+                episodes=episodes,
+                seeds=seeds,
+                env_overrides=DEMO_ENV,
+                **kwargs,
+            )
             s = result.summary
             o = s["outcomes"]
             ttg = s["time_to_grasp"].get("median")
@@ -109,6 +120,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="output folder")
     parser.add_argument("--episodes", type=int, default=10, help="episodes per seed and split")
     parser.add_argument("--seeds", type=int, default=1, help="evaluation seeds")
-    parser.add_argument("--video", action=argparse.BooleanOptionalAction, default=True,
-                        help="record one episode as episode.gif")
+    parser.add_argument(
+        "--video",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="record one episode as episode.gif",
+    )
     parser.set_defaults(handler=_handler)

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from prosthesis_grasp.errors import ModelError
 from prosthesis_grasp.hands import HandSpec, hand_scene
 from prosthesis_grasp.hands.mjcf import servo_name
+from prosthesis_grasp.hands.scene import add_sky
 from prosthesis_grasp.objects import ObjectSpec
 from prosthesis_grasp.perception import CameraSpec, add_camera
 from prosthesis_grasp.transforms import Pose
@@ -77,16 +78,7 @@ class CompiledScene:
 
 
 def _add_table(arena: mjcf.RootElement) -> None:
-    arena.asset.add(
-        "texture",
-        name="skybox",
-        type="skybox",
-        builtin="gradient",
-        rgb1=(0.55, 0.65, 0.75),
-        rgb2=(0.95, 0.95, 0.95),
-        width=256,
-        height=256,
-    )
+    add_sky(arena)
     arena.asset.add(
         "texture",
         name="wood",

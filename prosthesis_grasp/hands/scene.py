@@ -17,7 +17,7 @@ from prosthesis_grasp.hands.mjcf import SOLVER_OPTIONS, build_mjcf
 from prosthesis_grasp.hands.spec import HandSpec
 from prosthesis_grasp.transforms import Pose
 
-__all__ = ["WELD_SOLREF", "HandScene", "add_floor_and_light", "hand_scene"]
+__all__ = ["WELD_SOLREF", "HandScene", "add_floor_and_light", "add_sky", "hand_scene"]
 
 #: Weld constraint time constant and damping ratio (s, -). 10 ms: stiff enough that the 480 g hand
 #: sags well under 1 mm under gravity (tests/test_hands.py), soft enough to stay stable at the
@@ -25,10 +25,8 @@ __all__ = ["WELD_SOLREF", "HandScene", "add_floor_and_light", "hand_scene"]
 WELD_SOLREF = (0.01, 1.0)
 
 
-def add_floor_and_light(arena: mjcf.RootElement) -> None:
-    """A checker floor at z = 0, a sky-ish background, a directional light and a head light."""
-    arena.visual.headlight.ambient = (0.3, 0.3, 0.3)
-    arena.visual.headlight.diffuse = (0.5, 0.5, 0.5)
+def add_sky(arena: mjcf.RootElement) -> None:
+    """A blue-grey gradient sky behind everything (renders only; no physics)."""
     arena.asset.add(
         "texture",
         name="skybox",
@@ -39,6 +37,13 @@ def add_floor_and_light(arena: mjcf.RootElement) -> None:
         width=256,
         height=256,
     )
+
+
+def add_floor_and_light(arena: mjcf.RootElement) -> None:
+    """A checker floor at z = 0, a sky-ish background, a directional light and a head light."""
+    arena.visual.headlight.ambient = (0.3, 0.3, 0.3)
+    arena.visual.headlight.diffuse = (0.5, 0.5, 0.5)
+    add_sky(arena)
     getattr(arena.visual, "global").offwidth = 640
     getattr(arena.visual, "global").offheight = 480
     grid = arena.asset.add(

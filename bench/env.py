@@ -104,13 +104,19 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20)
     args = parser.parse_args()
     f = step_figures(args.steps)
-    print(f"env step (default observation): {f['env_step_ms']:.3f} ms median "
-          f"= {f['steps_per_s']:.0f} steps/s, single process")
-    print(f"unavoidable work: {f['substeps']} physics substeps {f['physics_ms']:.3f} ms + bare "
-          f"depth render {f['render_ms']:.3f} ms")
+    print(
+        f"env step (default observation): {f['env_step_ms']:.3f} ms median "
+        f"= {f['steps_per_s']:.0f} steps/s, single process"
+    )
+    print(
+        f"unavoidable work: {f['substeps']} physics substeps {f['physics_ms']:.3f} ms + bare "
+        f"depth render {f['render_ms']:.3f} ms"
+    )
     print(f"ratio env step / unavoidable work: {f['ratio']:.2f} (target <= 1.5)")
-    print(f"reset: first (compiles the scene) {f['first_reset_ms']:.1f} ms, cached "
-          f"{f['cached_reset_ms']:.2f} ms median (target < 5 ms)")
+    print(
+        f"reset: first (compiles the scene) {f['first_reset_ms']:.1f} ms, cached "
+        f"{f['cached_reset_ms']:.2f} ms median (target < 5 ms)"
+    )
     if args.episodes > 0:
         print(f"\nbaselines, {args.episodes} seeded episodes per split:")
         print("| baseline | split | success | outcomes |")

@@ -102,8 +102,10 @@ def test_render_modes_headless(mode: str) -> None:
 
 def test_human_render_mode_is_accepted_and_bad_mode_rejected() -> None:
     assert "human" in MiaGraspEnv.metadata["render_modes"]
-    with pytest.raises(UnknownNameError, match="no render mode 'video'; render modes are: "
-                                               "depth_array, human, rgb_array"):
+    with pytest.raises(
+        UnknownNameError,
+        match="no render mode 'video'; render modes are: depth_array, human, rgb_array",
+    ):
         MiaGraspEnv(render_mode="video")
 
 
@@ -128,8 +130,9 @@ def test_bad_actions_raise_clear_errors(env: gym.Env) -> None:
 def test_bad_arguments_raise_clear_errors() -> None:
     with pytest.raises(UnknownNameError, match="no camera preset 'kinect'"):
         MiaGraspEnv(camera="kinect")
-    with pytest.raises(UnknownNameError, match="no autonomy mode 'manual'; autonomy modes are: "
-                                               "autonomous, confirm"):
+    with pytest.raises(
+        UnknownNameError, match="no autonomy mode 'manual'; autonomy modes are: autonomous, confirm"
+    ):
         MiaGraspEnv(autonomy="manual")
     with pytest.raises(ConfigError, match=r"control rate must lie in \[5, 100\] Hz; got 1.0 Hz"):
         MiaGraspEnv(control_hz=1.0)
@@ -165,8 +168,14 @@ def test_rule_based_baseline_grasps_cans(env: gym.Env) -> None:
 def test_outcome_and_time_to_grasp_reported_at_episode_end(env: gym.Env) -> None:
     _, rewards, info = run_episode(env, make_baseline("close_at_goal", env), seed=0)
     assert info["outcome"] in OUTCOMES
-    assert set(info["reward_terms"]) == {"reach", "contact", "lift", "control", "success",
-                                         "failure"}
+    assert set(info["reward_terms"]) == {
+        "reach",
+        "contact",
+        "lift",
+        "control",
+        "success",
+        "failure",
+    }
     if info["outcome"] == "success":
         assert info["is_success"] and np.isfinite(info["time_to_grasp"])
         assert rewards[-1] >= 10.0  # the success bonus

@@ -556,8 +556,13 @@ def test_mia_hand_wrist_camera_and_imagined_cloud() -> None:
     }
     for pipe in pipes.values():
         pipe.reset(0)
-    for joint, angle in (("j_mrl_fle", 1.2), ("j_ring_fle", 1.2), ("j_little_fle", 1.2),
-                         ("j_index_fle", 1.2), ("j_thumb_fle", 0.5)):
+    for joint, angle in (
+        ("j_mrl_fle", 1.2),
+        ("j_ring_fle", 1.2),
+        ("j_little_fle", 1.2),
+        ("j_index_fle", 1.2),
+        ("j_thumb_fle", 0.5),
+    ):
         data.qpos[model.joint(scene.prefix + joint).qposadr[0]] = angle
     mujoco.mj_forward(model, data)
     seen = pipes[True].observe(model, data)

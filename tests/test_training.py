@@ -31,8 +31,14 @@ from prosthesis_grasp.training.vec import make_single_env, make_vec_env
 
 TIMESTEPS = 2000
 # Small rollouts so that 2,000 steps hold several updates and two checkpoints.
-SMALL = ["n_steps=250", "batch_size=125", "n_epochs=2", "checkpoint_freq=1000",
-         "warm_start_steps=200", "warm_start_epochs=1"]
+SMALL = [
+    "n_steps=250",
+    "batch_size=125",
+    "n_epochs=2",
+    "checkpoint_freq=1000",
+    "warm_start_steps=200",
+    "warm_start_epochs=1",
+]
 
 
 @pytest.fixture(scope="module")
@@ -90,8 +96,14 @@ def test_training_run_writes_complete_run_directory(run_dir: Path) -> None:
     config = load_config(run_dir / "config.yaml")
     assert config == load_config(
         "mia_grasp",
-        overrides={"n_steps": 250, "batch_size": 125, "n_epochs": 2, "checkpoint_freq": 1000,
-                   "warm_start_steps": 200, "warm_start_epochs": 1},
+        overrides={
+            "n_steps": 250,
+            "batch_size": 125,
+            "n_epochs": 2,
+            "checkpoint_freq": 1000,
+            "warm_start_steps": 200,
+            "warm_start_epochs": 1,
+        },
     )
     # The warm start ran first and left its figures.
     warm = json.loads((run_dir / "warm_start.json").read_text())
@@ -135,8 +147,10 @@ def test_checkpoint_loads_with_its_statistics(run_dir: Path) -> None:
 def test_saved_and_reloaded_policy_gives_identical_actions(tmp_path: Path) -> None:
     from stable_baselines3.common.vec_env import VecNormalize
 
-    config = load_config("mia_grasp", overrides={"n_envs": 1, "n_steps": 64, "batch_size": 32,
-                                                 "warm_start_baseline": None})
+    config = load_config(
+        "mia_grasp",
+        overrides={"n_envs": 1, "n_steps": 64, "batch_size": 32, "warm_start_baseline": None},
+    )
     venv = VecNormalize(
         make_vec_env(config.env_id, config.env_kwargs, 1, "dummy"),
         norm_obs_keys=list(config.norm_obs_keys),

@@ -16,7 +16,6 @@ from numpy.typing import NDArray
 
 from prosthesis_grasp.errors import ModelError
 from prosthesis_grasp.hands import HandSpec, hand_scene
-from prosthesis_grasp.hands.mjcf import servo_name
 from prosthesis_grasp.hands.scene import add_sky
 from prosthesis_grasp.objects import ObjectSpec
 from prosthesis_grasp.perception import CameraSpec, add_camera
@@ -52,7 +51,6 @@ class CompiledScene:
         motor_joint_qpos: qpos address of each motor's primary joint (motor order).
         motor_joint_dof: dof address of each motor's primary joint (motor order).
         tip_sites: site ids of the fingertips.
-        grasp_site: site id of the grasp site.
         default_mass: the object's mass as compiled (kg).
         default_friction: the object's collision geoms' friction as compiled.
         object_geoms: ids of the object's collision geoms.
@@ -71,7 +69,6 @@ class CompiledScene:
     motor_joint_qpos: NDArray[np.int64]
     motor_joint_dof: NDArray[np.int64]
     tip_sites: NDArray[np.int64]
-    grasp_site: int
     default_mass: float
     default_friction: NDArray[np.float64]
     object_geoms: NDArray[np.int64]
@@ -202,7 +199,6 @@ def build_scene(
         motor_joint_qpos=np.array([model.joint(prefix + j).qposadr[0] for j in primary]),
         motor_joint_dof=np.array([model.joint(prefix + j).dofadr[0] for j in primary]),
         tip_sites=np.array([model.site(prefix + s.name).id for s in spec.tip_sites]),
-        grasp_site=int(model.site(prefix + spec.grasp_site.name).id),
         default_mass=float(model.body_mass[object_body]),
         default_friction=model.geom_friction[object_geoms].copy(),
         object_geoms=object_geoms,
@@ -222,8 +218,3 @@ def _free_joint_qpos(model: mujoco.MjModel, body: int) -> int:
             return int(model.jnt_qposadr[adr])
         candidate = int(model.body_parentid[candidate])
     raise ModelError(f"body {model.body(body).name!r} is not moved by a free joint")
-
-
-def servo_names(spec: HandSpec) -> tuple[str, ...]:
-    """The hand's servo actuator names in ``data.ctrl`` order (unprefixed)."""
-    return tuple(servo_name(spec, c) for c in spec.servo_couplings())

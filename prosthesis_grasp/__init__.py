@@ -28,17 +28,6 @@ def make_env(name: str = "mia_grasp", **kwargs):  # type: ignore[no-untyped-def]
     return _make_env(name, **kwargs)
 
 
-def _register() -> None:
-    # Register the gymnasium ids on import, so gymnasium.make("prosthesis_grasp/MiaGrasp-v0")
-    # works after `import prosthesis_grasp`; the env module itself is imported lazily.
-    import gymnasium as gym
+from prosthesis_grasp._registration import register_envs  # noqa: E402
 
-    if "prosthesis_grasp/MiaGrasp-v0" not in gym.registry:
-        gym.register(
-            id="prosthesis_grasp/MiaGrasp-v0",
-            entry_point="prosthesis_grasp.envs.mia_grasp:MiaGraspEnv",
-            max_episode_steps=400,
-        )
-
-
-_register()
+register_envs()

@@ -21,7 +21,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from prosthesis_grasp._checks import as_array, check_choice, check_positive
 from prosthesis_grasp.errors import HardwareError, ProtocolError
-from prosthesis_grasp.hardware.interface import HandInterface, HandState, ServiceThread
+from prosthesis_grasp.hardware.interface import (
+    BackgroundService,
+    HandInterface,
+    HandState,
+    ServiceThread,
+)
 from prosthesis_grasp.hardware.safety import Fault, SafeHand, SafetyConfig
 from prosthesis_grasp.hardware.serial_protocol import STREAM_CODES
 from prosthesis_grasp.hardware.transmission import rad_to_units, speed_units_to_rad_s
@@ -130,7 +135,7 @@ def _reason(message: str) -> str:
     return "out_of_range"
 
 
-class CanBridge:
+class CanBridge(BackgroundService):
     """Forward between a CAN bus and a hand, behind the safety layer.
 
     Args:
@@ -161,7 +166,6 @@ class CanBridge:
         self._next_heartbeat = -np.inf
         self._counter = 0
         self.stats = BridgeStats()
-        self._thread: ServiceThread | None = None
         for stream in STREAM_CODES:
             hand.set_stream(stream, True)
 
@@ -323,12 +327,6 @@ class CanBridge:
                 thread = ServiceThread(self.service, period_s, name="can-bridge")
             self._thread = thread.start()
         return self
-
-    def stop(self) -> None:
-        """Stop the background thread (if any)."""
-        if self._thread is not None:
-            thread, self._thread = self._thread, None
-            thread.stop()
 
 
 class CanHandClient:

@@ -17,7 +17,12 @@ import numpy as np
 
 from prosthesis_grasp._checks import check_positive
 from prosthesis_grasp.errors import ConfigError, ProtocolError
-from prosthesis_grasp.hardware.interface import HandInterface, HandState, ServiceThread
+from prosthesis_grasp.hardware.interface import (
+    BackgroundService,
+    HandInterface,
+    HandState,
+    ServiceThread,
+)
 from prosthesis_grasp.hardware.serial_protocol import (
     REPLY_TERMINATOR,
     AnalogReply,
@@ -81,7 +86,7 @@ class DriverStats:
     last_error: str = ""
 
 
-class MiaSerialDriver(HandInterface):
+class MiaSerialDriver(BackgroundService, HandInterface):
     """Drive a Mia hand over a byte transport (a serial port, a pty, a loop).
 
     Args:
@@ -107,7 +112,6 @@ class MiaSerialDriver(HandInterface):
         self._last_keepalive = -np.inf
         self._last_plugged = -np.inf
         self.stats = DriverStats()
-        self._thread: ServiceThread | None = None
 
     # ------------------------------------------------------------------ commands
 
@@ -200,12 +204,6 @@ class MiaSerialDriver(HandInterface):
         if self._thread is None:
             self._thread = ServiceThread(self.service, period_s, name="mia-driver").start()
         return self
-
-    def stop(self) -> None:
-        """Stop the background thread (if any)."""
-        if self._thread is not None:
-            thread, self._thread = self._thread, None
-            thread.stop()
 
     def close(self) -> None:
         """Stop the thread and close the transport."""

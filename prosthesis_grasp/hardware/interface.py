@@ -27,7 +27,7 @@ from prosthesis_grasp.hardware.transmission import (
     units_to_rad,
 )
 
-__all__ = ["HandInterface", "HandState", "ServiceThread"]
+__all__ = ["BackgroundService", "HandInterface", "HandState", "ServiceThread"]
 
 
 def _nan3() -> NDArray[np.float64]:
@@ -178,3 +178,19 @@ class ServiceThread:
 
     def __exit__(self, *exc: object) -> None:
         self.stop()
+
+
+class BackgroundService:
+    """Owner of at most one :class:`ServiceThread` in ``self._thread``: the shared ``stop``.
+
+    The driver, the simulated firmware and the CAN bridge each start their own thread (with
+    their own target and period) and stop it the same way.
+    """
+
+    _thread: ServiceThread | None = None
+
+    def stop(self) -> None:
+        """Stop the background thread (if any)."""
+        if self._thread is not None:
+            thread, self._thread = self._thread, None
+            thread.stop()

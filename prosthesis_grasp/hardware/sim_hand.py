@@ -20,7 +20,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from prosthesis_grasp._checks import as_array, check_positive, check_range
 from prosthesis_grasp.errors import ConfigError, ProtocolError
-from prosthesis_grasp.hardware.interface import HandInterface, HandState, ServiceThread
+from prosthesis_grasp.hardware.interface import (
+    BackgroundService,
+    HandInterface,
+    HandState,
+    ServiceThread,
+)
 from prosthesis_grasp.hardware.presets import open_pose_units, preset_targets
 from prosthesis_grasp.hardware.serial_protocol import (
     STREAM_CODES,
@@ -304,7 +309,7 @@ def _int_values(values: NDArray[np.float64], limit: int) -> list[int]:
     return [int(v) for v in np.clip(np.rint(values), -limit, limit)]
 
 
-class SimulatedMiaFirmware:
+class SimulatedMiaFirmware(BackgroundService):
     """Serve a :class:`HandPlant` over a transport with the Mia serial protocol.
 
     Each :meth:`service` call steps the plant to the current time, executes every complete
@@ -348,7 +353,6 @@ class SimulatedMiaFirmware:
         self._last_step: float | None = None
         self._next_stream = -np.inf
         self._lock = threading.Lock()
-        self._thread: ServiceThread | None = None
 
     def service(self, now: float | None = None) -> None:
         """Step the plant, execute commands, send due stream lines."""
@@ -436,12 +440,6 @@ class SimulatedMiaFirmware:
                 thread = ServiceThread(self.service, period_s, name="mia-firmware")
             self._thread = thread.start()
         return self
-
-    def stop(self) -> None:
-        """Stop the background thread (if any)."""
-        if self._thread is not None:
-            thread, self._thread = self._thread, None
-            thread.stop()
 
     def close(self) -> None:
         """Stop and close the transport."""

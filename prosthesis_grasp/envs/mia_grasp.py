@@ -13,6 +13,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import EzPickle
 from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
 
 from prosthesis_grasp._checks import as_array, check_choice, check_range
 from prosthesis_grasp.emg import (
@@ -37,7 +38,13 @@ from prosthesis_grasp.perception import (
     camera_preset,
 )
 from prosthesis_grasp.trajectories import TrajectoryConfig, sample_trajectory
-from prosthesis_grasp.transforms import Pose, quat_multiply, quat_normalize
+from prosthesis_grasp.transforms import (
+    Pose,
+    quat_from_scipy,
+    quat_multiply,
+    quat_normalize,
+    quat_to_matrix,
+)
 
 __all__ = ["DomainRandomization", "MiaGraspEnv"]
 
@@ -285,6 +292,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._m_high = np.array([m.range[1] for m in self.spec_hand.motors])
         self._m_speed = np.array([m.max_speed for m in self.spec_hand.motors])
         self._open = self.motors.preset_positions("open")
+        #: Largest |motor position| (rad) while the trigger allows pre-shaping only.
+        self._preshape_span = preshape_limit * np.maximum(np.abs(self._m_low), np.abs(self._m_high))
         self._emg_mode = emg
         self._autonomy = autonomy
         self._trigger: EmgTrigger | None = None
@@ -481,8 +490,6 @@ class MiaGraspEnv(gym.Env, EzPickle):
         is used, and ``info["approach_clearance"]`` (m, negative = the open hand would reach
         below the table top) says so.
         """
-        from prosthesis_grasp.transforms import quat_to_matrix
-
         points = self._hand_points()
         best, best_clearance = None, -np.inf
         for _ in range(_TRAJECTORY_ATTEMPTS):
@@ -525,17 +532,18 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
         # The trigger gates the motors: no motion before initiation, pre-shape only until
         # closing is allowed, forced opening on cancel or release.
-        trigger_state = self._trigger_state()
         c0 = self.motors.servo_targets()
-        if trigger_state == TriggerState.IDLE:
-            pass
-        elif self._trigger is not None and self._trigger.opening_requested:
+        trigger = self._trigger
+        if self._trigger_state() == TriggerState.IDLE:
+            pass  # before the user's initiation nothing moves
+        elif trigger is not None and trigger.opening_requested:
             self.motors.set_position_targets(self._open)
             self.motors.step(self.control_dt)
         else:
-            self.motors.step_velocity(np.clip(velocity, -1.0, 1.0), self.control_dt)
-            if self._trigger is not None and not self._trigger.closing_allowed:
-                span = self.preshape_limit * np.maximum(np.abs(self._m_low), np.abs(self._m_high))
+            # The action is already checked (and clipped after noise) to [-1, 1].
+            self.motors.step_velocity(velocity, self.control_dt)
+            if trigger is not None and not trigger.closing_allowed:
+                span = self._preshape_span
                 limited = np.clip(self.motors.positions, -span, span)
                 self.motors.positions = np.clip(limited, self._m_low, self._m_high)
                 self.motors.set_position_targets(self.motors.positions)
@@ -582,16 +590,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
     def _apply_wrist(self, positions: NDArray, quats: NDArray) -> tuple[NDArray, NDArray]:
         """Rotate the hand about its grasp frame by the accumulated wrist correction."""
-        from scipy.spatial.transform import Rotation
-
-        from prosthesis_grasp.transforms import quat_from_scipy
-
         grasp = self.spec_hand.grasp_site.pose
         rotation = quat_from_scipy(Rotation.from_rotvec(self._wrist))
         correction = grasp @ Pose(quat=rotation) @ grasp.inverse()
         new_q = quat_multiply(quats, np.broadcast_to(correction.quat, quats.shape))
-        from prosthesis_grasp.transforms import quat_to_matrix
-
         new_p = positions + np.einsum("nij,j->ni", quat_to_matrix(quats), correction.pos)
         return new_p, new_q
 

@@ -154,15 +154,12 @@ def test_reset_reports_randomised_episode_and_step_before_reset_fails() -> None:
 
 @pytest.mark.slow
 def test_rule_based_baseline_grasps_cans(env: gym.Env) -> None:
-    """The physics allows a grasp: the rule-based baseline lifts and holds cans.
-
-    Issue 6 asks for 80 %; measured here 14-15 of 20 (see the issue note). The bar below is
-    what the current model reaches reliably, not the target.
-    """
+    """The physics allows a grasp: the rule-based baseline lifts and holds at least 80 % of 20
+    seeded episodes with the catalog's cans (measured: 20 of 20)."""
     agent = make_baseline("rule_based", env)
     outcomes = [run_episode(env, agent, seed)[2]["outcome"] for seed in range(20)]
     assert all(o in OUTCOMES for o in outcomes)
-    assert outcomes.count("success") >= 12, outcomes
+    assert outcomes.count("success") >= 16, outcomes
 
 
 def test_outcome_and_time_to_grasp_reported_at_episode_end(env: gym.Env) -> None:

@@ -70,6 +70,7 @@ def test_config_defaults_and_dict_round_trip():
         ({"control_rate": 0.5}, ConfigError, r"control_rate must lie in \[1, 10000\] Hz"),
         ({"max_attempts": 0}, ConfigError, "max_attempts must be a positive integer"),
         ({"peak_speed_range": (0.0, 1.0)}, ConfigError, "peak_speed_range minimum must lie"),
+        ({"side_grasp_height": -0.1}, ConfigError, r"side_grasp_height must lie in \[0, 10\] m"),
     ],
 )
 def test_config_rejects_bad_values(kwargs, error, message):
@@ -321,6 +322,24 @@ def test_sampling_is_deterministic():
     assert all(x.equals(y) for x, y in zip(a, b, strict=True))
     c = sample_trajectory(cylinder(), rng=12)
     assert not np.array_equal(a[0].positions[0], c.positions[0])
+
+
+def test_side_grasps_meet_a_tall_object_at_the_aim_height():
+    """From high starts the line to a can's centre meets its top or upper rim; a side grasp
+    meets its side, horizontally, at the aim height; objects below the side-grasp height keep
+    the line of seed 004 5.1.4."""
+    can = cylinder()  # 12 cm tall
+    top = TrajectoryConfig(max_start_polar=0.4)  # starts within 23 deg of the vertical
+    side = TrajectoryConfig(max_start_polar=0.4, side_grasp_height=0.10, aim_height=0.75)
+    tops = [sample_trajectory(can, top, rng=s).metadata for s in range(8)]
+    assert all(m["surface_normal"][2] > 0.99 for m in tops)  # the lid, every time
+    for seed in range(8):
+        meta = sample_trajectory(can, side, rng=seed).metadata
+        assert abs(meta["surface_normal"][2]) < 1e-6
+        assert meta["surface_point"][2] == pytest.approx(0.75 * 0.12, abs=1e-9)
+        assert np.hypot(*meta["surface_point"][:2]) == pytest.approx(0.033, abs=1e-3)
+    short = TrajectoryConfig(max_start_polar=0.4, side_grasp_height=0.13)
+    assert sample_trajectory(can, short, rng=0).metadata["surface_normal"][2] > 0.99
 
 
 def test_rng_is_required():

@@ -63,14 +63,24 @@ _TABLE_CLEARANCE = 0.005
 
 #: The environment's approach trajectories. Against the trajectory module's defaults: the palm
 #: ends 5 mm off the surface (the Mia's rigid fingers only hold what lies against the palm), the
-#: user lifts 15 cm (so a held object clears the 10 cm success height with margin), and starts
-#: lie at least 21 deg above the horizontal (max polar angle 1.2 rad: a seated or standing user
-#: reaches down to a table; horizontal approaches put the little finger into the table), and
-#: the palm's path keeps 5 cm above the table (the little finger reaches 7 cm below it). With
-#: these, closing at the goal held the catalog's cans in 15 of 20 episodes, against 13 of 20
-#: with the whole half dome (measured with the close_at_goal baseline).
+#: user lifts 15 cm (so a held object clears the 10 cm success height with margin), starts lie
+#: at least 21 deg above the horizontal (max polar angle 1.2 rad: a seated or standing user
+#: reaches down to a table; horizontal approaches put the little finger into the table), the
+#: palm's path keeps 5 cm above the table (the little finger reaches 7 cm below it), objects at
+#: least 10 cm tall are grasped from the side and every object at three quarters of its height.
+#: The last two because the open Mia spans 88 mm from the little fingertip (72 mm below the grasp
+#: site) to the thumb tip (16 mm above it): aimed at mid-height, a high start's line met a can's
+#: upper side or top, the thumb closed over the rim and tipped the can, and a lower grasp put the
+#: little finger into the table. Measured with the rule-based baseline (synchronised closing),
+#: 160 seeded episodes of the seen split: 49 % before, 59 % with both; the seen cans 17 of 28
+#: before, 26 of 28 with both.
 DEFAULT_TRAJECTORY = TrajectoryConfig(
-    lift_height=0.15, surface_offset=0.005, max_start_polar=1.2, path_clearance=0.05
+    lift_height=0.15,
+    surface_offset=0.005,
+    max_start_polar=1.2,
+    path_clearance=0.05,
+    aim_height=0.75,
+    side_grasp_height=0.10,
 )
 
 

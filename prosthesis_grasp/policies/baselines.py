@@ -11,6 +11,9 @@ sees (the fused cloud and the task vector) plus the hand spec, never the simulat
   goal.
 - :class:`CloseAtGoalBaseline`: keep the hand open and close the cylindrical grasp when the
   approach reaches its goal (the user's timing, no vision).
+
+Both scripted grasps close the motors synchronised (every motor arrives at once), as a
+prosthesis controller that coordinates its digits does.
 - :class:`RandomBaseline`: uniform random motor velocities (seeded).
 """
 
@@ -68,6 +71,19 @@ class _Scripted:
         action[: len(target)] = np.clip(move, -1.0, 1.0)
         return action
 
+    def _synchronised(
+        self, obs: dict[str, NDArray], target: NDArray[np.float64]
+    ) -> NDArray[np.float32]:
+        """Velocities that bring every motor to ``target`` at the same time, the slowest at full
+        speed. The Mia's MRL and index motors run at twice the thumb's speed (4.6 against 2.3
+        rad/s): closed at full speed each, the fingers reach a can before the thumb and push it
+        off the palm (measured: 7 pushes in 40 can episodes, against 3 synchronised)."""
+        delta = target - self._positions(obs)
+        duration = max(float(np.max(np.abs(delta) / self.speed)), self.dt)
+        action = np.zeros(self.n_actions, dtype=np.float32)
+        action[: len(target)] = np.clip(delta / (duration * self.speed), -1.0, 1.0)
+        return action
+
     def full_closure(self, preset: str) -> NDArray[np.float64]:
         """Each motor driven to the end of its range in the preset's direction: on an object the
         fingers stop at contact and press with the motors' torque limits."""
@@ -84,8 +100,9 @@ class CloseAtGoalBaseline(_Scripted):
         self.open = np.zeros(len(self.low))
 
     def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
-        at_goal = float(obs["task"][1]) <= 0.0
-        return self._towards(obs, self.target if at_goal else self.open), None
+        if float(obs["task"][1]) <= 0.0:
+            return self._synchronised(obs, self.target), None
+        return self._towards(obs, self.open), None
 
 
 class RandomBaseline:
@@ -164,8 +181,9 @@ class RuleBasedBaseline(_Scripted):
                 self.preset = self.classify(points)
             if near or float(obs["task"][1]) <= 0.0:
                 self.closing = self.full_closure(self.preset)
-        target = self.closing if self.closing is not None else np.zeros(len(self.low))
-        return self._towards(obs, target), None
+        if self.closing is not None:
+            return self._synchronised(obs, self.closing), None
+        return self._towards(obs, np.zeros(len(self.low))), None
 
 
 #: Baselines by name: each a callable ``(env) -> baseline``.

@@ -52,6 +52,13 @@ class TrajectoryConfig:
         aim_height: where on the object's height the dome is centred and the start-to-object
             line aims, as a fraction of its bounding box's height (0 = bottom, 1 = top).
             0.5 is the bounding-box centre (seed 004 5.1.4: the object's centre).
+        side_grasp_height: objects at least this tall (m, bounding box) are grasped from the
+            side: the goal lies where the horizontal line from the start's bearing to the aim
+            point meets the surface, at the aim height, instead of where the line from the
+            start does (which meets a can's top or upper rim from a high start, and a top
+            grasp of a tall object puts the Mia's rigid fingertips on its rim; people grasp
+            such objects from the side). ``None`` (the default) uses the start's line for
+            every object, as seed 004 5.1.4 does.
         surface_offset: distance (m) of the goal palm position from the mesh surface along the
             surface normal (seed 004 5.1.4, "a predefined offset"); 0.03 m is an assumption
             (about the Mia palm-to-fingertip depth when open, so the fingers can wrap).
@@ -95,6 +102,7 @@ class TrajectoryConfig:
     min_start_height: float = 0.10
     max_start_polar: float = 1.5707963267948966
     aim_height: float = 0.5
+    side_grasp_height: float | None = None
     surface_offset: float = 0.03
     n_control_range: tuple[int, int] = (1, 3)
     control_spread: float = 0.15
@@ -122,6 +130,8 @@ class TrajectoryConfig:
         check_range("min_start_height", self.min_start_height, 0.0, 10.0, unit="m")
         check_range("max_start_polar", self.max_start_polar, 0.0, 1.5707963267948966, unit="rad")
         check_range("aim_height", self.aim_height, 0.0, 1.0)
+        if self.side_grasp_height is not None:
+            check_range("side_grasp_height", self.side_grasp_height, 0.0, 10.0, unit="m")
         check_range("surface_offset", self.surface_offset, 0.0, 1.0, unit="m")
         n_lo, n_hi = self.n_control_range
         if int(n_lo) != n_lo or int(n_hi) != n_hi or not 0 <= n_lo <= n_hi:

@@ -306,12 +306,16 @@ def sample_trajectory(
     low, high = np.asarray(mesh.bounds, dtype=float)[:, 2]
     center[2] = low + cfg.aim_height * (high - low)
     table = float(as_array("table height", table_height, ()))
+    side = cfg.side_grasp_height is not None and high - low >= cfg.side_grasp_height
     reason = ""
     for attempt in range(1, cfg.max_attempts + 1):
         p0 = sample_start_positions(center, cfg, gen, table_height=table, n=1)[0]
         r0 = look_at_rotation(p0, center)
         start = Pose(p0, matrix_to_quat(r0))
-        goal = goal_from_mesh(mesh, p0, r0, offset=cfg.surface_offset, center=center)
+        # A side grasp meets the surface where the horizontal line from the start's bearing
+        # towards the aim point does, at the aim height.
+        origin = np.array([p0[0], p0[1], center[2]]) if side else p0
+        goal = goal_from_mesh(mesh, origin, r0, offset=cfg.surface_offset, center=center)
         result = _try_plan(start, goal.pose, cfg, gen, frame, None, table)
         if isinstance(result, str):
             reason = result

@@ -249,6 +249,11 @@ def train(
                 _write_json(
                     run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures}
                 )
+                # The imitation alone, as checkpoint 0: PPO's fine-tuning is judged against it.
+                (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
+                model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
+                if config.normalize:
+                    venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
         remaining = timesteps - int(model.num_timesteps)
         if remaining < 1:
             raise ConfigError(

@@ -80,8 +80,10 @@ def test_training_run_writes_complete_run_directory(run_dir: Path) -> None:
     assert (run_dir / "learning_curve.png").stat().st_size > 0
     checkpoints = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
     assert checkpoints == [
+        "rl_model_0_steps.zip",  # the warm-started policy, before PPO
         "rl_model_1000_steps.zip",
         "rl_model_2000_steps.zip",
+        "rl_model_vecnormalize_0_steps.pkl",
         "rl_model_vecnormalize_1000_steps.pkl",
         "rl_model_vecnormalize_2000_steps.pkl",
     ]

@@ -3,9 +3,11 @@
 Measures, single process, one core (torch not involved):
 
 - env steps per second with the default observation, driven by a fixed zero action;
-- the unavoidable work of one step measured in the same run on the same compiled scene: the
+- the unavoidable work of one step measured in the same run on the same compiled scenes: the
   physics substeps (``mj_step`` x substeps) plus one bare depth render of the policy's size by
-  the same backend; the ratio env step / unavoidable work (target <= 1.5);
+  the same backend, run in sequence as a step runs them on copies of states the timed steps
+  visited (median), and, for reference, each part isolated and repeated at the same state (a
+  best case); the ratio env step / unavoidable work (target <= 1.5);
 - reset time once the object's scene is cached (target < 5 ms), and the first (compiling) reset;
 - the scripted baselines' success on the seen and unseen splits (``--episodes`` each).
 
@@ -15,6 +17,7 @@ Run: ``MUJOCO_GL=egl .venv/bin/python bench/env.py [--steps 2000] [--episodes 20
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import time
 
@@ -36,26 +39,62 @@ def _median_time(fn, repeats: int) -> float:
     return float(np.median(times))
 
 
+#: Every this many timed steps, the state is kept to time the unavoidable work on.
+_STATE_EVERY = 20
+
+
 def step_figures(steps: int) -> dict[str, float]:
     env = MiaGraspEnv(objects=["can_00"], randomization=None)
     env.reset(seed=0)
     zero = np.zeros(3, dtype=np.float32)
-    # Env steps: restart episodes as they end, time the steps only.
+    # Env steps: restart episodes as they end, time the steps only. Some of the visited states
+    # are kept (outside the timed region) with their scene's model and depth backend.
     step_times = []
+    states = []
     while len(step_times) < steps:
         start = time.perf_counter()
         _, _, terminated, truncated, _ = env.step(zero)
         step_times.append(time.perf_counter() - start)
+        if len(step_times) % _STATE_EVERY == 0:
+            states.append((env.model, copy.copy(env.data), env._pipeline.backend))
         if terminated or truncated:
             env.reset(seed=len(step_times))
     env_step = float(np.median(step_times))
 
-    # Unavoidable work on the same scene: the substeps and one bare depth render.
-    model, data = env.model, env.data
-    substeps = max(1, round(env.control_dt / model.opt.timestep))
-    physics = _median_time(lambda: [mujoco.mj_step(model, data) for _ in range(substeps)], 300)
-    backend = env._pipeline.backend
-    render = _median_time(lambda: backend.render(data), 300)
+    # Unavoidable work: the substeps and one bare depth render, on the states the timed steps
+    # visited (their cost depends on the state: the render's on how much of the table and the
+    # object the camera sees, 0.31-0.62 ms over an episode). Two ways, both reported:
+    # - in sequence (the ratio's denominator): on a copy of each kept state, the substeps once
+    #   and then one render, as a step runs them, so the render pays what it pays inside a step
+    #   after the physics has moved the scene and used the caches;
+    # - isolated: each part alone, repeated 3 times at the same state (median), a best case
+    #   for both (warm caches, an unchanged scene); measured on this machine 0.47 ms against
+    #   0.64 ms in sequence for the render, so a ratio against it overstates the overhead.
+    substeps = max(1, round(env.control_dt / env.model.opt.timestep))
+
+    def physics_of(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+
+    sequence, sequence_physics, sequence_render = [], [], []
+    isolated_physics, isolated_render = [], []
+    for model, data, backend in states:
+        work = copy.copy(data)
+        start = time.perf_counter()
+        physics_of(model, work)
+        middle = time.perf_counter()
+        backend.render(work)
+        end = time.perf_counter()
+        sequence.append(end - start)
+        sequence_physics.append(middle - start)
+        sequence_render.append(end - middle)
+        copies = [copy.copy(data) for _ in range(3)]  # outside the timed calls
+        isolated_physics.append(
+            _median_time(lambda m=model, c=copies: physics_of(m, c.pop()), len(copies))
+        )
+        isolated_render.append(_median_time(lambda b=backend, d=data: b.render(d), 3))
+    unavoidable = float(np.median(sequence))
+    isolated = float(np.median(isolated_physics)) + float(np.median(isolated_render))
 
     # Reset: the first one compiles the scene, later ones reuse it.
     fresh = MiaGraspEnv(objects=["can_00"])
@@ -68,9 +107,14 @@ def step_figures(steps: int) -> dict[str, float]:
     return {
         "env_step_ms": 1e3 * env_step,
         "steps_per_s": 1.0 / env_step,
-        "physics_ms": 1e3 * physics,
-        "render_ms": 1e3 * render,
-        "ratio": env_step / (physics + render),
+        "states": len(states),
+        "unavoidable_ms": 1e3 * unavoidable,
+        "physics_ms": 1e3 * float(np.median(sequence_physics)),
+        "render_ms": 1e3 * float(np.median(sequence_render)),
+        "ratio": env_step / unavoidable,
+        "isolated_physics_ms": 1e3 * float(np.median(isolated_physics)),
+        "isolated_render_ms": 1e3 * float(np.median(isolated_render)),
+        "isolated_ratio": env_step / isolated,
         "substeps": substeps,
         "first_reset_ms": 1e3 * first_reset,
         "cached_reset_ms": 1e3 * cached_reset,
@@ -109,10 +153,16 @@ def main() -> None:
         f"= {f['steps_per_s']:.0f} steps/s, single process"
     )
     print(
-        f"unavoidable work: {f['substeps']} physics substeps {f['physics_ms']:.3f} ms + bare "
-        f"depth render {f['render_ms']:.3f} ms"
+        f"unavoidable work, in sequence: {f['unavoidable_ms']:.3f} ms median over "
+        f"{f['states']} visited states ({f['substeps']} physics substeps "
+        f"{f['physics_ms']:.3f} ms, then one bare depth render {f['render_ms']:.3f} ms)"
     )
     print(f"ratio env step / unavoidable work: {f['ratio']:.2f} (target <= 1.5)")
+    print(
+        f"  against each part isolated and repeated at the same state (best case): physics "
+        f"{f['isolated_physics_ms']:.3f} ms + render {f['isolated_render_ms']:.3f} ms, "
+        f"ratio {f['isolated_ratio']:.2f}"
+    )
     print(
         f"reset: first (compiles the scene) {f['first_reset_ms']:.1f} ms, cached "
         f"{f['cached_reset_ms']:.2f} ms median (target < 5 ms)"

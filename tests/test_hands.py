@@ -427,3 +427,24 @@ def test_demo_writes_report_video_and_picture(tmp_path: Path) -> None:
     assert "| rule_based | seen | 1 |" in text and "| close_at_goal | unseen | 1 |" in text
     assert video.suffix == ".gif" and video.stat().st_size > 10_000
     assert (tmp_path / "rule_based" / "seen" / "eval.json").is_file()
+
+
+def test_servo_targets_equal_each_couplings_law() -> None:
+    # servo_targets evaluates the couplings as arrays (and remembers its last result): it must
+    # equal Coupling.joint_target coupling by coupling, and hand out copies.
+    spec = mia_right()
+    motors = MotorModel(spec)
+    couplings = spec.servo_couplings()
+    rng = np.random.default_rng(0)
+    low = np.array([m.range[0] for m in spec.motors])
+    high = np.array([m.range[1] for m in spec.motors])
+    for positions in rng.uniform(low - 0.2, high + 0.2, (50, len(low))):
+        expected = [c.joint_target(positions[spec.motor_names.index(c.motor)]) for c in couplings]
+        assert motors.servo_targets(positions).tolist() == expected
+    motors.set_position_targets(low)
+    motors.step(1.0)  # long enough to reach the targets
+    first = motors.servo_targets()
+    first[:] = 99.0
+    assert motors.servo_targets().tolist() == [
+        c.joint_target(low[spec.motor_names.index(c.motor)]) for c in couplings
+    ]

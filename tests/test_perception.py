@@ -30,7 +30,15 @@ from prosthesis_grasp.perception import (
     intrinsics_from_model,
     make_depth_backend,
 )
+from prosthesis_grasp.perception.cloud import image_to_frame
 from prosthesis_grasp.perception.noise import apply_depth_noise
+from prosthesis_grasp.perception.processing import (
+    crop_box,
+    crop_sphere,
+    downsample,
+    pad_points,
+    remove_below_height,
+)
 from prosthesis_grasp.transforms import Pose, quat_from_scipy
 
 BOX_POS = np.array([0.05, -0.03, 0.04])  # m, box centre in world
@@ -597,3 +605,79 @@ def test_mia_hand_wrist_camera_and_imagined_cloud() -> None:
     after = pipe.observe(model, data)[512:, :3]
     assert np.allclose(after[on_palm], before[on_palm], atol=1e-5)
     assert np.max(np.linalg.norm(after[~on_palm] - before[~on_palm], axis=1)) > 0.01
+
+
+def reference_observed_points(
+    pipe: PerceptionPipeline,
+    data: mujoco.MjData,
+    depth: np.ndarray,
+    rng: np.random.Generator,
+    past_frames: list[np.ndarray],
+) -> tuple[np.ndarray, np.ndarray]:
+    """observed_points as the chain of public steps, one pass each (the pipeline fuses them)."""
+    cfg = pipe.config
+    apply_depth_noise(depth, cfg.camera, cfg.noise, rng)
+    flat = depth.reshape(-1)
+    valid = flat > 0.0
+    a_w, b_w = image_to_frame(data.cam_xpos[pipe.camera_id], data.cam_xmat[pipe.camera_id])
+    world = (pipe.rays[valid] * flat[valid, None]) @ a_w + b_w
+    hand_pos, hand_rot = pipe.hand_pose(data)
+    if cfg.table_height is not None:
+        world = world[remove_below_height(world[:, 2], cfg.table_height, cfg.table_margin)]
+
+    def crop(points: np.ndarray) -> np.ndarray:
+        keep = np.ones(len(points), dtype=bool)
+        if cfg.workspace_radius is not None:
+            keep &= crop_sphere(points, hand_pos, cfg.workspace_radius)
+        if cfg.workspace_low is not None:
+            local = points if cfg.frame == "world" else (points - hand_pos) @ hand_rot
+            keep &= crop_box(local, cfg.workspace_low, cfg.workspace_high)
+        return points[keep]
+
+    world = crop(world)
+    if cfg.memory_frames > 0:
+        past = crop(np.concatenate(past_frames)) if past_frames else np.empty((0, 3))
+        past_frames.append(downsample(world, cfg.n_observed, rng, method="random"))
+        del past_frames[: -cfg.memory_frames]
+        world = np.concatenate([world, past])
+    points = world if cfg.frame == "world" else (world - hand_pos) @ hand_rot
+    chosen = downsample(points, cfg.n_observed, rng, method=cfg.downsample)
+    return pad_points(chosen, cfg.n_observed, rng, mode=cfg.padding)
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {},
+        {"frame": "world", "memory_frames": 3, "table_height": 0.0},
+        {"memory_frames": 2, "table_height": 0.0, "workspace_radius": 0.6},
+        {
+            "workspace_low": (-0.3, -0.3, -0.3),
+            "workspace_high": (0.65, 0.3, 0.3),
+            "memory_frames": 2,
+        },
+        {"frame": "world", "workspace_radius": None, "padding": "zeros", "n_observed": 4096},
+    ],
+)
+def test_observed_points_equal_the_chain_of_public_steps(
+    scene: mujoco.MjModel, overrides: dict
+) -> None:
+    # The pipeline's single pass (one offset computation, one selection, memory and this frame
+    # together) must give exactly the points of the step-by-step chain, bit for bit.
+    config = noisy_config(**overrides)
+    pipe = PerceptionPipeline(scene, "cam", config, hand_bodies=["hand"])
+    pipe.reset(0)
+    data = mujoco.MjData(scene)
+    rng_pipe, rng_ref = np.random.default_rng(7), np.random.default_rng(7)
+    past: list[np.ndarray] = []
+    counts = []
+    for height, tilt in [(0.7, 0.0), (0.55, 0.2), (0.45, 0.35), (0.6, -0.2), (0.5, 0.1)]:
+        look_down(scene, data, height, tilt=tilt)
+        depth = pipe.render_depth(data).copy()
+        points, filled = pipe.observed_points(data, depth.copy(), rng_pipe)
+        expected, expected_filled = reference_observed_points(pipe, data, depth, rng_ref, past)
+        assert np.array_equal(filled, expected_filled)
+        assert points.tobytes() == expected.tobytes()
+        counts.append(int(filled.sum()))
+    # Frames with points, and (with a crop) frames the crop or the memory changes.
+    assert max(counts) > 0, counts

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -42,7 +43,6 @@ from prosthesis_grasp.transforms import (
     Pose,
     quat_from_scipy,
     quat_multiply,
-    quat_normalize,
     quat_to_matrix,
 )
 
@@ -331,6 +331,18 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._open_hand_points: NDArray[np.float64] | None = None
         self._meshes: dict[tuple[str, float], Any] = {}
         self._renderer_model: mujoco.MjModel | None = None
+        # Step-path caches (see _substep_fractions, _substep_views, _geom_codes), filled on
+        # first use and keyed by what they were computed from.
+        self._fractions_cache: tuple[float, int, NDArray[np.float64]] | None = None
+        self._views_cache: tuple[Any, ...] | None = None
+        self._codes_cache: tuple[CompiledScene, list[int]] | None = None
+        # The motor ranges as Python floats for _proprio.
+        self._proprio_ranges = (
+            self._m_low.tolist(),
+            (self._m_high - self._m_low).tolist(),
+            self._m_speed.tolist(),
+            (self._m_low < 0.0).tolist(),
+        )
 
     # ------------------------------------------------------------------------------ scenes
     def _scene_for(self, name: str, scale: float) -> tuple[CompiledScene, PerceptionPipeline]:
@@ -530,12 +542,11 @@ class MiaGraspEnv(gym.Env, EzPickle):
         """Advance one control step (``1 / control_hz`` s) under a normalised action."""
         if self._scene is None or self.data is None:
             raise ConfigError("step() before reset(): call reset() first")
-        a = as_array("action", action, self.action_space.shape)
-        if np.any(np.abs(a) > 1.0 + 1e-6):
-            raise ConfigError(f"action must lie in [-1, 1]; got {a.tolist()}")
+        a, unit_velocity = self._checked_action(action)
         rng = self.np_random
         if self.action_noise > 0.0:
             a = np.clip(a + rng.normal(0.0, 2.0 * self.action_noise, a.shape), -1.0, 1.0)
+            unit_velocity = True
         scene, data, model = self._scene, self.data, self._scene.model
         n_motors = len(self._m_low)
         velocity = a[:n_motors]
@@ -550,8 +561,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self.motors.set_position_targets(self._open)
             self.motors.step(self.control_dt)
         else:
-            # The action is already checked (and clipped after noise) to [-1, 1].
-            self.motors.step_velocity(velocity, self.control_dt)
+            # The action is already checked (and clipped after noise) to [-1, 1]: the motors
+            # skip checking it again. Velocities within the 1e-6 tolerance of the action check
+            # but beyond 1 go through the checked call, which rejects them as before.
+            if unit_velocity:
+                self.motors.advance_velocity(velocity, self.control_dt)
+            else:
+                self.motors.step_velocity(velocity, self.control_dt)
             if trigger is not None and not trigger.closing_allowed:
                 span = self._preshape_span
                 limited = np.clip(self.motors.positions, -span, span)
@@ -567,22 +583,26 @@ class MiaGraspEnv(gym.Env, EzPickle):
         q0, q1 = self._traj_quat[i0], self._traj_quat[i1]
         if self.wrist_correction:
             self._wrist = np.clip(self._wrist + a[n_motors:] * 1.0 * self.control_dt, -0.3, 0.3)
-        n_sub = max(1, round(self.control_dt / model.opt.timestep))
-        fractions = (np.arange(n_sub) + 1.0) / n_sub
-        positions = p0 + fractions[:, None] * (p1 - p0)
+        timestep = model.opt.timestep
+        n_sub, fractions = self._substep_fractions(timestep)
+        positions = p0 + fractions * (p1 - p0)
         if np.dot(q0, q1) < 0.0:
             q1 = -q1
-        quats = quat_normalize(q0 + fractions[:, None] * (q1 - q0))
+        quats = self._unit_quats(q0 + fractions * (q1 - q0))
         if self.wrist_correction and np.any(self._wrist != 0.0):
             positions, quats = self._apply_wrist(positions, quats)
-        ctrl = c0 + fractions[:, None] * (c1 - c0)
-        mocap = scene.mocap_id
+        ctrl = c0 + fractions * (c1 - c0)
+        # Views of the mocap row and the controls, cached per MjData: indexing data.mocap_pos
+        # and friends builds a new array object each time (3 per substep, 25 substeps).
+        # Measured: 23 -> 16 us per step (bench/env.py).
+        mocap_pos, mocap_quat, data_ctrl = self._substep_views(data, scene.mocap_id)
+        step = mujoco.mj_step
         for k in range(n_sub):
-            data.mocap_pos[mocap] = positions[k]
-            data.mocap_quat[mocap] = quats[k]
-            data.ctrl[:] = ctrl[k]
-            mujoco.mj_step(model, data)
-        self._time += n_sub * model.opt.timestep
+            mocap_pos[:] = positions[k]
+            mocap_quat[:] = quats[k]
+            data_ctrl[:] = ctrl[k]
+            step(model, data)
+        self._time += n_sub * timestep
         self._step_index += 1
 
         if self._unstable():
@@ -597,6 +617,61 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if terminated:
             info.update(self._final_info(outcome))
         return obs, reward, terminated, False, info
+
+    def _checked_action(self, action: NDArray) -> tuple[NDArray[np.float64], bool]:
+        """The action as a new float64 array, checked for shape, finiteness and [-1, 1] (with
+        a 1e-6 tolerance); and whether its motor velocities lie in [-1, 1] exactly."""
+        shape = self.action_space.shape
+        n_motors = len(self._m_low)
+        if type(action) is np.ndarray and action.dtype.kind == "f" and action.shape == shape:
+            # The common case (a float array of the right shape): the same float64 copy as
+            # as_array without its generic conversion, and the range test on Python floats (3
+            # or 6 of them) instead of three numpy calls. Measured: 9 -> 3 us per step.
+            a = action.astype(np.float64)
+            values = a.tolist()
+            if all(math.isfinite(v) for v in values):
+                magnitudes = [abs(v) for v in values]
+                if max(magnitudes) > 1.0 + 1e-6:
+                    raise ConfigError(f"action must lie in [-1, 1]; got {values}")
+                return a, max(magnitudes[:n_motors]) <= 1.0
+        # Anything else (lists, wrong shapes, non-finite values): as_array words the error.
+        a = as_array("action", action, shape)
+        if np.any(np.abs(a) > 1.0 + 1e-6):
+            raise ConfigError(f"action must lie in [-1, 1]; got {a.tolist()}")
+        return a, bool(np.all(np.abs(a[:n_motors]) <= 1.0))
+
+    def _substep_fractions(self, timestep: float) -> tuple[int, NDArray[np.float64]]:
+        """The substep count and the interpolation fractions ``(k + 1) / n`` as a column,
+        computed once per physics timestep."""
+        cached = self._fractions_cache
+        if cached is None or cached[0] != timestep:
+            n_sub = max(1, round(self.control_dt / timestep))
+            fractions = (np.arange(n_sub) + 1.0) / n_sub
+            cached = (timestep, n_sub, fractions[:, None])
+            self._fractions_cache = cached
+        return cached[1], cached[2]
+
+    def _substep_views(
+        self, data: mujoco.MjData, mocap: int
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Views of ``data``'s mocap position and quaternion rows and its controls, cached until
+        the episode's MjData (or mocap body) changes."""
+        cached = self._views_cache
+        if cached is None or cached[0] is not data or cached[1] != mocap:
+            cached = (data, mocap, data.mocap_pos[mocap], data.mocap_quat[mocap], data.ctrl)
+            self._views_cache = cached
+        return cached[2], cached[3], cached[4]
+
+    @staticmethod
+    def _unit_quats(quats: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:func:`~prosthesis_grasp.transforms.quat_normalize` of the interpolated quaternions,
+        the same operations without its input checks: they blend two unit quaternions of the
+        episode's trajectory (checked when sampled) with a non-negative dot product, so they are
+        finite and of norm >= 1 / sqrt(2). Measured: 40 -> 8 us per step (bench/env.py)."""
+        # np.linalg.norm(q, axis=-1, keepdims=True) is this expression for real arrays.
+        norm = np.sqrt(np.add.reduce(quats * quats, axis=-1, keepdims=True))
+        q = quats / norm
+        return np.where(q[..., :1] < 0.0, -q, q)
 
     def _apply_wrist(self, positions: NDArray, quats: NDArray) -> tuple[NDArray, NDArray]:
         """Rotate the hand about its grasp frame by the accumulated wrist correction."""
@@ -620,8 +695,11 @@ class MiaGraspEnv(gym.Env, EzPickle):
     def _unstable(self) -> bool:
         data = self.data
         assert data is not None
-        finite = np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
-        bounded = finite and np.max(np.abs(data.qvel)) < _STATE_LIMIT
+        # The same tests as np.all / np.max with fewer dispatch layers, and without a separate
+        # finiteness test of qvel: a NaN or infinite velocity already fails the bound (NaN
+        # compares false). Measured: 21 -> 7 us per step (bench/env.py).
+        finite = bool(np.isfinite(data.qpos).all())
+        bounded = finite and np.abs(data.qvel).max() < _STATE_LIMIT
         return not bounded or self._warning_count() > self._baseline_warnings
 
     def _finish_unstable(self) -> tuple[dict[str, NDArray], float, bool, bool, dict[str, Any]]:
@@ -638,29 +716,45 @@ class MiaGraspEnv(gym.Env, EzPickle):
         n = data.ncon
         touching: set[int] = set()
         table_force = 0.0
+        obj, palm, table = GEOM_CODES["object"], GEOM_CODES["palm"], GEOM_CODES["table"]
         if n:
-            geoms = data.contact.geom[:n]
-            codes = scene.geom_code[geoms]
-            obj = GEOM_CODES["object"]
-            with_object = (codes == obj).any(axis=1)
-            for pair in codes[with_object]:
-                other = pair[0] if pair[1] == obj else pair[1]
-                if other >= GEOM_CODES["palm"] and other != GEOM_CODES["table"] and other != obj:
-                    touching.add(int(other))
-            table = GEOM_CODES["table"]
-            hand = (codes >= 4) | (codes == GEOM_CODES["palm"])
-            hand_table = np.flatnonzero(((codes == table) & hand[:, ::-1]).any(axis=1))
-            wrench = np.zeros(6)
-            for i in hand_table:
-                mujoco.mj_contactForce(scene.model, data, int(i), wrench)
-                table_force = max(table_force, abs(wrench[0]))
+            # One pass over the contacts in Python on the geoms' codes as a list: a step has a
+            # few dozen contacts at most, where the 24 numpy calls of the vectorised version
+            # cost more. Same tests: an object contact's other geom counts when it is the palm
+            # or a finger; a table contact counts when its other geom is the palm or a finger.
+            # Measured: 39 -> 6 us per step with 7 contacts (bench/env.py).
+            codes = self._geom_codes(scene)
+            hand_table: list[int] = []
+            for i, (g1, g2) in enumerate(data.contact.geom[:n].tolist()):
+                c1, c2 = codes[g1], codes[g2]
+                if c1 == obj or c2 == obj:
+                    other = c1 if c2 == obj else c2
+                    if other >= palm and other != table and other != obj:
+                        touching.add(other)
+                if (c1 == table and (c2 >= 4 or c2 == palm)) or (
+                    c2 == table and (c1 >= 4 or c1 == palm)
+                ):
+                    hand_table.append(i)
+            if hand_table:
+                wrench = np.zeros(6)
+                for i in hand_table:
+                    mujoco.mj_contactForce(scene.model, data, i, wrench)
+                    table_force = max(table_force, abs(wrench[0]))
         groups = {g for g, code in scene.group_codes.items() if code in touching}
         return {
             "groups": groups,
-            "palm": GEOM_CODES["palm"] in touching,
+            "palm": palm in touching,
             "grasp": "thumb" in groups and len(groups) >= 2,
             "table_force": table_force,
         }
+
+    def _geom_codes(self, scene: CompiledScene) -> list[int]:
+        """``scene.geom_code`` as a Python list (fast to index by one geom), cached per scene."""
+        cached = self._codes_cache
+        if cached is None or cached[0] is not scene:
+            cached = (scene, scene.geom_code.tolist())
+            self._codes_cache = cached
+        return cached[1]
 
     def _closure(self) -> float:
         """Mean closure of the motors as a fraction of their flexion ranges."""
@@ -670,6 +764,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
     def _evaluate(
         self, contacts: dict[str, Any], action: NDArray
     ) -> tuple[float, dict[str, float], Outcome | None]:
+        # Measured: 63 -> 30 us per step (bench/env.py), by calling the ufuncs that np.linalg.norm,
+        # np.mean, np.sum and np.clip dispatch to (same operations, same order) and by indexing
+        # the object's pose once.
         assert self._scene is not None and self.data is not None
         scene, data = self._scene, self.data
         sc, rc = self.success_config, self.reward_config
@@ -677,8 +774,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
         any_contact = bool(contacts["groups"]) or contacts["palm"]
         self._touched |= any_contact
         grasp = contacts["grasp"]
-        height = float(data.xpos[scene.object_body][2]) - self._rest_height
-        if grasp and np.isnan(self._grasp_time):
+        body = scene.object_body
+        object_pos = data.xpos[body]
+        height = float(object_pos[2]) - self._rest_height
+        if grasp and math.isnan(self._grasp_time):
             self._grasp_time = self._time
         if self._trigger is not None:
             if phase >= 0.8 and not self._near_goal_sent:
@@ -693,10 +792,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
             and self._closure() > sc.early_close_fraction
         ):
             self._closed_early = True
-        if not self._held and np.isnan(self._grasp_time):
-            displacement = np.linalg.norm(data.xpos[scene.object_body][:2] - self._rest_xy)
-            up = data.xmat[scene.object_body].reshape(3, 3)[:, 2]
-            tilt = float(np.arccos(np.clip(up[2], -1.0, 1.0)))
+        if not self._held and math.isnan(self._grasp_time):
+            shift = object_pos[:2] - self._rest_xy
+            displacement = np.sqrt(shift.dot(shift))  # np.linalg.norm of a vector
+            up_z = data.xmat[body, 8]  # the object's z axis' world z
+            # np.clip of one value, spelled out (NaN and -0.0 pass through as in np.clip).
+            up_z = -1.0 if up_z < -1.0 else (1.0 if up_z > 1.0 else up_z)
+            tilt = float(np.arccos(up_z))
             self._pushed |= displacement > sc.push_distance or tilt > sc.push_tilt
         if grasp and height > 2 * sc.drop_height:
             self._held = True
@@ -717,13 +819,23 @@ class MiaGraspEnv(gym.Env, EzPickle):
         elif self._time >= self._t_end - 1e-9:
             outcome = self._end_outcome()
 
-        tips = data.site_xpos[scene.tip_sites]
-        distance = float(np.mean(np.linalg.norm(tips - data.xipos[scene.object_body], axis=1)))
+        reach = 0.0
+        if phase >= rc.reach_phase:
+            # Only paid late in the approach: the tips' distance is computed only then, as
+            # np.mean(np.linalg.norm(tips - centre, axis=1)) spelled out.
+            offsets = data.site_xpos[scene.tip_sites] - data.xipos[body]
+            tip_distances = np.sqrt(np.add.reduce(offsets * offsets, axis=1))
+            distance = float(np.add.reduce(tip_distances, axis=None) / tip_distances.size)
+            reach = -rc.reach * min(distance, rc.reach_clip)
+        # np.clip of a Python float: lower bound if below, upper if above, else the value
+        # (NaN and -0.0 pass through, as in np.clip).
+        lift = height / sc.lift_height
+        lift = 0.0 if lift < 0.0 else (1.0 if lift > 1.0 else lift)
         terms = {
-            "reach": -rc.reach * min(distance, rc.reach_clip) if phase >= rc.reach_phase else 0.0,
+            "reach": reach,
             "contact": rc.contact_any * any_contact + rc.contact_grasp * grasp,
-            "lift": rc.lift * float(np.clip(height / sc.lift_height, 0.0, 1.0)) * grasp,
-            "control": -rc.control * float(np.sum(np.square(action))),
+            "lift": rc.lift * lift * grasp,
+            "control": -rc.control * float(np.add.reduce(action * action, axis=None)),
             "success": rc.success * (outcome == Outcome.SUCCESS),
             "failure": -rc.failure
             * (outcome in (Outcome.TABLE_COLLISION, Outcome.PUSH, Outcome.DROP, Outcome.UNSTABLE)),
@@ -766,35 +878,58 @@ class MiaGraspEnv(gym.Env, EzPickle):
         assert self._scene is not None and self.data is not None
         scene, data = self._scene, self.data
         points = self._pipeline.observe(scene.model, data)
-        joint_q = data.qpos[scene.motor_joint_qpos]
-        # The index motor's sign is not in its joint (the finger flexes by |q|): take it from
-        # the motor set-point, as the real hand's encoder reports the signed motor position.
-        sign = np.where(self.motors.positions < 0.0, -1.0, 1.0)
-        q = np.where(self._m_low < 0.0, sign * np.abs(joint_q), joint_q)
-        position = 2.0 * (q - self._m_low) / (self._m_high - self._m_low) - 1.0
-        velocity = data.qvel[scene.motor_joint_dof] / self._m_speed
-        proprio = np.clip(np.concatenate([position, velocity]), -1.0, 1.0)
+        proprio = self._proprio(data)
         phase = min(self._time / self._t_goal, 1.0) if self._t_goal > 0 else 1.0
-        state = np.zeros(len(_TRIGGER_STATES))
-        state[int(self._trigger_state())] = 1.0
-        task = np.concatenate([[phase, max(self._t_goal - self._time, 0.0)], state])
+        # Built in float32 directly: a Python float assigned to a float32 array rounds as
+        # astype does.
+        task = np.zeros(2 + len(_TRIGGER_STATES), dtype=np.float32)
+        task[0] = phase
+        task[1] = max(self._t_goal - self._time, 0.0)
+        task[2 + int(self._trigger_state())] = 1.0
         if self.obs_noise > 0.0:
             rng = self.np_random
             points = points.copy()
             points[:, :3] += rng.normal(0.0, self.obs_noise * 0.1, points[:, :3].shape)
             proprio = np.clip(
-                proprio + rng.normal(0.0, 2.0 * self.obs_noise, proprio.shape), -1.0, 1.0
+                np.array(proprio) + rng.normal(0.0, 2.0 * self.obs_noise, len(proprio)), -1.0, 1.0
             )
         obs: dict[str, NDArray] = {
             "points": points.astype(np.float32, copy=False),
-            "proprio": proprio.astype(np.float32),
-            "task": task.astype(np.float32),
+            "proprio": np.array(proprio, dtype=np.float32),
+            "task": task,
         }
         if self.obs_images:
             obs["depth"] = self._pipeline.render_depth(data).astype(np.float32)
             obs["rgb"] = self._render_rgb()
         self._last_obs = obs
         return obs
+
+    def _proprio(self, data: mujoco.MjData) -> list[float]:
+        """Motor positions normalised to [-1, 1] over each range, then velocities as fractions
+        of max speed, clipped to [-1, 1] (float64 values, in a list).
+
+        Per motor on Python floats: the same IEEE operations in the same order as the array
+        expressions they replace (``2 (q - low) / (high - low) - 1``, ``qdot / speed``, then
+        np.clip's rule), without some twenty numpy calls on 3-element arrays.
+        Measured: 37 -> 15 us per step of _observation's own time (bench/env.py).
+        """
+        assert self._scene is not None
+        scene = self._scene
+        low, span, speed, signed = self._proprio_ranges
+        joint_q = data.qpos[scene.motor_joint_qpos].tolist()
+        joint_v = data.qvel[scene.motor_joint_dof].tolist()
+        motor_q = self.motors.positions.tolist()
+        values = []
+        for i, q in enumerate(joint_q):
+            if signed[i]:
+                # The index motor's sign is not in its joint (the finger flexes by |q|): take it
+                # from the motor set-point, as the real hand's encoder reports the signed motor
+                # position.
+                q = (-1.0 if motor_q[i] < 0.0 else 1.0) * abs(q)
+            values.append(2.0 * (q - low[i]) / span[i] - 1.0)
+        values.extend(v / s for v, s in zip(joint_v, speed, strict=True))
+        # np.clip(x, -1, 1) of one value: NaN and -0.0 pass through.
+        return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in values]
 
     # ------------------------------------------------------------------------------ rendering
     def _render_rgb(self) -> NDArray[np.uint8]:

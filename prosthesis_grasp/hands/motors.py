@@ -45,8 +45,18 @@ class MotorModel:
         self._units = np.array([m.units_per_rad for m in spec.motors])
         self._servos = spec.servo_couplings()
         self._servo_motor = np.array([spec.motor_names.index(c.motor) for c in self._servos])
+        # The servo couplings' laws as arrays, so that servo_targets is one vectorised
+        # Coupling.joint_target (same operations per element: gain * f(q) + offset, then a clip
+        # whose missing bounds are infinite, which np.clip leaves every value through).
+        # Measured: 17.7 -> 4 us per call, called twice per env step (bench/env.py).
+        self._servo_gain = np.array([float(c.gain) for c in self._servos])
+        self._servo_offset = np.array([float(c.offset) for c in self._servos])
+        self._servo_absolute = np.array([c.absolute for c in self._servos], dtype=bool)
+        self._servo_low = np.array([-np.inf if c.clip is None else c.clip[0] for c in self._servos])
+        self._servo_high = np.array([np.inf if c.clip is None else c.clip[1] for c in self._servos])
         self.positions = np.zeros(len(spec.motors))
         self._targets = np.zeros(len(spec.motors))
+        self._servo_cache: tuple[bytes, NDArray[np.float64]] | None = None
         self.reset()
 
     # ------------------------------------------------------------------------------ state
@@ -86,6 +96,17 @@ class MotorModel:
                     f"{name} misses motors {missing}; motors are {list(self.spec.motor_names)}"
                 )
             command = [command[m] for m in self.spec.motor_names]
+        elif (
+            type(command) is np.ndarray
+            and command.dtype == np.float64
+            and command.shape == self._low.shape
+        ):
+            # The common case (the environment's per-step command): the same new copy as
+            # as_array without its generic conversion; as_array still words the errors.
+            # Measured: 4.5 -> 1.5 us per command.
+            values = command.copy()
+            if np.isfinite(values).all():
+                return values
         return as_array(name, command, (self.num_motors,))
 
     def set_position_targets(
@@ -132,13 +153,21 @@ class MotorModel:
         """
         check_positive("dt", dt, unit="s")
         values = self._vector("motor velocity command", command)
-        if np.any(np.abs(values) > 1.0):
-            i = int(np.flatnonzero(np.abs(values) > 1.0)[0])
+        outside = np.abs(values) > 1.0
+        if outside.any():
+            i = int(np.flatnonzero(outside)[0])
             raise ConfigError(
                 f"motor {self.spec.motor_names[i]!r} velocity command must lie in [-1, 1] "
                 f"(a fraction of {self._speed[i]:.3g} rad/s); got {values[i]:g}"
             )
-        self.positions = np.clip(self.positions + values * self._speed * dt, self._low, self._high)
+        self.advance_velocity(values, dt)
+
+    def advance_velocity(self, values: NDArray[np.float64], dt: float) -> None:
+        """:meth:`step_velocity` for a command and ``dt`` its caller has checked (finite values
+        in [-1, 1], ``dt > 0``): the environment's per-step path, which checks its action once.
+        Measured: 18 -> 6 us per env step (bench/env.py)."""
+        # ndarray.clip is np.clip without its dispatch layer (same ufunc); measured 1.5 -> 0.6 us.
+        self.positions = (self.positions + values * self._speed * dt).clip(self._low, self._high)
         self._targets = self.positions.copy()
 
     def step(self, dt: float) -> None:
@@ -153,10 +182,28 @@ class MotorModel:
     def servo_targets(self, positions: ArrayLike | None = None) -> NDArray[np.float64]:
         """Targets (rad) of the MJCF position servos, in actuator order, for motor positions
         (default: the current set-points)."""
-        q = self.positions if positions is None else self._vector("motor positions", positions)
-        return np.array(
-            [c.joint_target(q[i]) for c, i in zip(self._servos, self._servo_motor, strict=True)]
-        )
+        if positions is not None:
+            return self._servo_law(self._vector("motor positions", positions))
+        q = self.positions
+        if type(q) is not np.ndarray or q.dtype != np.float64:
+            return self._servo_law(np.asarray(q, dtype=np.float64))
+        # The environment asks for the current set-points' targets twice per step, the first
+        # time for the positions the previous step ended with: remember the last result by the
+        # positions' value (bytes, so -0.0 and NaN payloads count as different values).
+        # Measured: 6 -> 1.5 us for a repeat.
+        key = q.tobytes()
+        cached = self._servo_cache
+        if cached is not None and cached[0] == key:
+            return cached[1].copy()
+        targets = self._servo_law(q)
+        self._servo_cache = (key, targets.copy())
+        return targets
+
+    def _servo_law(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Coupling.joint_target of every servo coupling, vectorised."""
+        q = q[self._servo_motor]
+        value = self._servo_gain * np.where(self._servo_absolute, np.abs(q), q) + self._servo_offset
+        return value.clip(self._servo_low, self._servo_high)
 
     def joint_targets(self, positions: ArrayLike | None = None) -> dict[str, float]:
         """Target angle (rad) of every joint, mimic joints included, for motor positions."""

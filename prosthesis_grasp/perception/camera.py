@@ -109,6 +109,9 @@ class CameraSpec:
     def depth_sigma(self, depth: ArrayLike) -> NDArray[np.float64]:
         """Standard deviation (m) of the depth error at depth(s) ``depth`` (m)."""
         z = np.asarray(depth, dtype=np.float64)
+        if self.noise_exponent == 1.0:
+            # z ** 1 is z exactly (IEEE pow): skip the pass (time of flight, the env's camera).
+            return self.depth_accuracy * z
         return self.depth_accuracy * np.power(z, self.noise_exponent)
 
 

@@ -68,15 +68,24 @@ def fuse(
         raise ConfigError(f"fused cloud output must have shape {shape}; got {out.shape}")
     if observed_filled.shape != (n_obs,):
         raise ConfigError(f"observed mask must have shape ({n_obs},); got {observed_filled.shape}")
+    out[:, 3:] = 0.0
+    return fuse_into(observed, observed_filled, imagined, mode == "onehot", out)
+
+
+def fuse_into(
+    observed: NDArray[np.float64],
+    observed_filled: NDArray[np.bool_],
+    imagined: NDArray[np.float64],
+    onehot: bool,
+    out: NDArray[np.float32],
+) -> NDArray[np.float32]:
+    """:func:`fuse` into ``out`` of the right shape whose label columns are zero already (the
+    checks done by the caller)."""
+    n_obs = len(observed)
     out[:n_obs, :3] = observed
     out[n_obs:, :3] = imagined
-    out[:, 3:] = 0.0
-    if mode == "onehot":
-        out[:n_obs, 3] = observed_filled
-        out[n_obs:, 4] = 1.0
-    else:
-        out[:n_obs, 3] = observed_filled
-        out[n_obs:, 3] = -1.0
+    out[:n_obs, 3] = observed_filled
+    out[n_obs:, 4 if onehot else 3] = 1.0 if onehot else -1.0
     return out
 
 
@@ -103,6 +112,11 @@ class PointMemory:
 
     def __len__(self) -> int:
         return len(self._store)
+
+    def stored(self) -> tuple[NDArray[np.float64], ...]:
+        """The remembered frames' world points (m), oldest first, each ``(m_i, 3)`` (the stored
+        arrays themselves: do not modify them)."""
+        return tuple(self._store)
 
     def points(self) -> NDArray[np.float64]:
         """All remembered world points (m), oldest frame first, ``(m, 3)``."""

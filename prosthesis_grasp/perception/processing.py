@@ -51,8 +51,13 @@ def crop_sphere(points: NDArray[np.float64], center: ArrayLike, radius: float) -
     """Mask of the points within ``radius`` (m) of ``center`` (m)."""
     c = as_array("crop sphere centre", center, (3,))
     r = check_positive("crop radius", radius, unit="m")
-    d = points - c
-    return np.einsum("ij,ij->i", d, d) <= r * r
+    return within_radius(points - c, r)
+
+
+def within_radius(offsets: NDArray[np.float64], radius: float) -> NDArray[np.bool_]:
+    """Mask of the offsets (m) no longer than ``radius`` (m): :func:`crop_sphere` on offsets
+    from its centre, without the argument checks (for callers that hold checked values)."""
+    return np.einsum("ij,ij->i", offsets, offsets) <= radius * radius
 
 
 def remove_below_height(
@@ -171,7 +176,17 @@ def downsample(
         return points
     if method == "fps":
         return points[farthest_point_sample(points, n, rng)]
-    return points[rng.choice(m, size=n, replace=False)]
+    return random_subset(points, n, rng)
+
+
+def random_subset(points: NDArray[np.float64], n: int, rng: np.random.Generator) -> NDArray:
+    """:func:`downsample` with ``method="random"`` without the method check: all the points if
+    there are at most ``n``, else ``n`` of them drawn uniformly without replacement."""
+    m = len(points)
+    if m <= n:
+        return points
+    # take: the rows of fancy indexing, faster on (m, 3) arrays.
+    return points.take(rng.choice(m, size=n, replace=False), axis=0)
 
 
 def pad_points(
@@ -193,16 +208,30 @@ def pad_points(
         ConfigError: more than ``n`` points.
     """
     check_choice("padding mode", mode, PAD_MODES)
+    return pad_into(points, n, rng, mode, np.empty((n, 3)) if out is None else out)
+
+
+def pad_into(
+    points: NDArray[np.float64],
+    n: int,
+    rng: np.random.Generator,
+    mode: str,
+    result: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """:func:`pad_points` into ``result`` (``(n, 3)``) for a mode already checked.
+
+    Raises:
+        ConfigError: more than ``n`` points.
+    """
     m = len(points)
     if m > n:
         raise ConfigError(f"cannot pad {m} points to {n}; downsample to at most {n} first")
-    result = np.empty((n, 3)) if out is None else out
     filled = np.zeros(n, dtype=bool)
     result[:m] = points
     filled[:m] = True
     if m < n:
         if mode == "repeat" and m > 0:
-            result[m:] = points[rng.integers(0, m, size=n - m)]
+            result[m:] = points.take(rng.integers(0, m, size=n - m), axis=0)
             filled[m:] = True
         else:
             result[m:] = 0.0

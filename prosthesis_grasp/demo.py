@@ -20,6 +20,11 @@ __all__ = ["register", "run_demo"]
 #: closes by itself once engaged.
 DEMO_ENV = {"emg": "simulated", "autonomy": "autonomous"}
 
+#: Episodes per split and agent: the standard error of a rate near 50 % is 8 points at 40
+#: episodes (16 at 10), so the demo's rates are comparable with the README's table; 40 x 2
+#: splits x 3 agents take a few minutes on two cores.
+DEMO_EPISODES = 40
+
 
 def _record_video(path: Path, agent_name: str, seed: int) -> Path:
     from prosthesis_grasp.envs.wrappers import RecordEpisode
@@ -50,7 +55,9 @@ def _record_video(path: Path, agent_name: str, seed: int) -> Path:
     return saved
 
 
-def run_demo(out: Path, *, episodes: int = 10, seeds: int = 1, video: bool = True) -> list[Path]:
+def run_demo(
+    out: Path, *, episodes: int = DEMO_EPISODES, seeds: int = 1, video: bool = True
+) -> list[Path]:
     """Write the demo's outputs into ``out``; return the main files' paths."""
     from prosthesis_grasp.hands import mia_right
     from prosthesis_grasp.hands.render import save_preset_grid
@@ -118,7 +125,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``demo``."""
     parser = subparsers.add_parser("demo", help="run the main demo on its defaults")
     parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="output folder")
-    parser.add_argument("--episodes", type=int, default=10, help="episodes per seed and split")
+    parser.add_argument(
+        "--episodes", type=int, default=DEMO_EPISODES, help="episodes per seed and split"
+    )
     parser.add_argument("--seeds", type=int, default=1, help="evaluation seeds")
     parser.add_argument(
         "--video",

@@ -878,7 +878,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         assert self._scene is not None and self.data is not None
         scene, data = self._scene, self.data
         points = self._pipeline.observe(scene.model, data)
-        proprio = self._proprio(data)
+        proprio = np.array(self._proprio(data))
         phase = min(self._time / self._t_goal, 1.0) if self._t_goal > 0 else 1.0
         # Built in float32 directly: a Python float assigned to a float32 array rounds as
         # astype does.
@@ -891,11 +891,11 @@ class MiaGraspEnv(gym.Env, EzPickle):
             points = points.copy()
             points[:, :3] += rng.normal(0.0, self.obs_noise * 0.1, points[:, :3].shape)
             proprio = np.clip(
-                np.array(proprio) + rng.normal(0.0, 2.0 * self.obs_noise, len(proprio)), -1.0, 1.0
+                proprio + rng.normal(0.0, 2.0 * self.obs_noise, proprio.shape), -1.0, 1.0
             )
         obs: dict[str, NDArray] = {
             "points": points.astype(np.float32, copy=False),
-            "proprio": np.array(proprio, dtype=np.float32),
+            "proprio": proprio.astype(np.float32),
             "task": task,
         }
         if self.obs_images:

@@ -81,6 +81,14 @@ DEFAULT_TRAJECTORY = TrajectoryConfig(
     path_clearance=0.05,
     aim_height=0.75,
     side_grasp_height=0.10,
+    # Objects under 10 cm (bowls, flat boxes, irregular): a top grasp put the open thumb, 95 mm
+    # out of the palm, into the table. The palm tilted 40 deg (0.7 rad) from facing down, thumb
+    # side up and fingers pointing away from the user, lifts the thumb to 39 mm below the grasp
+    # site (fingers' sweep 47 mm); the site at least 4 cm above the table and 2 cm beyond the
+    # aim line. Measured (rule-based, seeds 0-39 of the seen low objects): 2 of 40 -> 25 of 40.
+    low_grasp_tilt=0.7,
+    low_grasp_height=0.04,
+    low_grasp_shift=0.02,
 )
 
 

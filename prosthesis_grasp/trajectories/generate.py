@@ -20,6 +20,7 @@ from prosthesis_grasp.trajectories.bezier import (
 from prosthesis_grasp.trajectories.config import TrajectoryConfig
 from prosthesis_grasp.trajectories.fov import CameraView, in_field_of_view
 from prosthesis_grasp.trajectories.poses import (
+    GoalPose,
     InfeasibleTrajectoryError,
     goal_from_mesh,
     look_at_rotation,
@@ -261,6 +262,52 @@ def _try_plan(
     )
 
 
+def low_goal(
+    mesh: trimesh.Trimesh,
+    start: NDArray[np.float64],
+    center: NDArray[np.float64],
+    config: TrajectoryConfig,
+    table_height: float,
+) -> GoalPose:
+    """The goal of a low object: palm tilted ``config.low_grasp_tilt`` from facing down.
+
+    The bearing b is the horizontal direction from the start to the aim point. The approach
+    axis z is ``cos(tilt) * down - facing * sin(tilt) * b`` (facing -1: the palm faces down and
+    back towards the start), the tool y axis is the world up projected normal to z (the thumb's
+    side up) and x = y x z lies horizontal. The goal lies ``surface_offset`` before the mesh
+    along the z line through the aim point, at least ``low_grasp_height`` above the table (moved
+    back along z otherwise), shifted ``low_grasp_shift`` along b.
+    """
+    up = np.array([0.0, 0.0, 1.0])
+    h = np.array([center[0] - start[0], center[1] - start[1], 0.0])
+    n = float(np.linalg.norm(h))
+    b = h / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
+    tilt = float(config.low_grasp_tilt or 0.0)
+    z = np.cos(tilt) * -up + config.low_grasp_facing * np.sin(tilt) * b
+    z = z / np.linalg.norm(z)
+    y = up - (up @ z) * z
+    y = y / np.linalg.norm(y)
+    x = np.cross(y, z)
+    rotation = np.stack([x, y, z], axis=-1)
+    origin = center - 1.0 * z
+    locations, _, triangles = mesh.ray.intersects_location(origin[None], z[None])
+    if len(locations):
+        k = int(np.argmin((np.asarray(locations) - origin) @ z))
+        surface = np.asarray(locations[k], dtype=float)
+        normal = np.asarray(mesh.face_normals[triangles[k]], dtype=float)
+        if normal @ z > 0.0:
+            normal = -normal
+        hit = True
+    else:
+        surface, normal, hit = center.copy(), -z, False
+    pos = surface - config.surface_offset * z
+    floor = table_height + config.low_grasp_height
+    if pos[2] < floor:
+        pos = pos - (floor - pos[2]) / max(-z[2], 1e-6) * z
+    pos = pos + config.low_grasp_shift * b
+    return GoalPose(Pose(pos, matrix_to_quat(rotation)), surface, normal, hit)
+
+
 def sample_trajectory(
     mesh: trimesh.Trimesh,
     config: TrajectoryConfig | None = None,
@@ -307,6 +354,11 @@ def sample_trajectory(
     center[2] = low + cfg.aim_height * (high - low)
     table = float(as_array("table height", table_height, ()))
     side = cfg.side_grasp_height is not None and high - low >= cfg.side_grasp_height
+    tilted = (
+        cfg.low_grasp_tilt is not None
+        and not side
+        and (cfg.low_grasp_max_height is None or high - low < cfg.low_grasp_max_height)
+    )
     reason = ""
     for attempt in range(1, cfg.max_attempts + 1):
         p0 = sample_start_positions(center, cfg, gen, table_height=table, n=1)[0]
@@ -315,7 +367,10 @@ def sample_trajectory(
         # A side grasp meets the surface where the horizontal line from the start's bearing
         # towards the aim point does, at the aim height.
         origin = np.array([p0[0], p0[1], center[2]]) if side else p0
-        goal = goal_from_mesh(mesh, origin, r0, offset=cfg.surface_offset, center=center)
+        if tilted:
+            goal = low_goal(mesh, p0, center, cfg, table)
+        else:
+            goal = goal_from_mesh(mesh, origin, r0, offset=cfg.surface_offset, center=center)
         result = _try_plan(start, goal.pose, cfg, gen, frame, None, table)
         if isinstance(result, str):
             reason = result

@@ -272,7 +272,7 @@ def low_goal(
     """The goal of a low object: palm tilted ``config.low_grasp_tilt`` from facing down.
 
     The bearing b is the horizontal direction from the start to the aim point. The approach
-    axis z is ``cos(tilt) * down - facing * sin(tilt) * b`` (facing -1: the palm faces down and
+    axis z is ``cos(tilt) * down + facing * sin(tilt) * b`` (facing -1: the palm faces down and
     back towards the start), the tool y axis is the world up projected normal to z (the thumb's
     side up) and x = y x z lies horizontal. The goal lies ``surface_offset`` before the mesh
     along the z line through the aim point, at least ``low_grasp_height`` above the table (moved

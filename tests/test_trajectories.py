@@ -71,6 +71,9 @@ def test_config_defaults_and_dict_round_trip():
         ({"max_attempts": 0}, ConfigError, "max_attempts must be a positive integer"),
         ({"peak_speed_range": (0.0, 1.0)}, ConfigError, "peak_speed_range minimum must lie"),
         ({"side_grasp_height": -0.1}, ConfigError, r"side_grasp_height must lie in \[0, 10\] m"),
+        ({"low_grasp_tilt": -0.1}, ConfigError, r"low_grasp_tilt must lie in \[0, 1.5708\] rad"),
+        ({"low_grasp_facing": 0}, ConfigError, "low_grasp_facing must be -1 or 1; got 0"),
+        ({"low_grasp_height": -0.01}, ConfigError, r"low_grasp_height must lie in \[0, 1\] m"),
     ],
 )
 def test_config_rejects_bad_values(kwargs, error, message):
@@ -528,3 +531,52 @@ def test_field_of_view_policies():
         sample_trajectory(cylinder(), TrajectoryConfig(fov_policy="raise"), 5, camera=backwards)
     with pytest.raises(InfeasibleTrajectoryError, match="last: the object left the camera view"):
         sample_trajectory(cylinder(), TrajectoryConfig(max_attempts=2), 5, camera=backwards)
+
+
+def low_box() -> trimesh.Trimesh:
+    """A 12 x 8 x 5 cm box on the table (z = 0)."""
+    box = trimesh.creation.box(extents=(0.12, 0.08, 0.05))
+    box.apply_translation((0.0, 0.0, 0.025))
+    return box
+
+
+@pytest.mark.parametrize("tilt", [0.0, 0.7, 1.2])
+def test_low_objects_get_the_tilted_grasp(tilt):
+    """Below the side-grasp height the palm is tilted ``low_grasp_tilt`` from facing down, the
+    thumb's side up, its axis through the aim point, the site at least ``low_grasp_height``
+    above the table and shifted along the start's bearing."""
+    config = TrajectoryConfig(
+        side_grasp_height=0.10,
+        aim_height=0.75,
+        low_grasp_tilt=tilt,
+        low_grasp_height=0.04,
+        low_grasp_shift=0.02,
+    )
+    for seed in range(6):
+        meta = sample_trajectory(low_box(), config, rng=seed).metadata
+        goal = np.array(meta["goal_tool_pose"])
+        start = np.array(meta["start_tool_pose"])[:3]
+        rot = quat_to_matrix(goal[3:])
+        np.testing.assert_allclose(rot.T @ rot, np.eye(3), atol=1e-12)
+        x, y, z = rot.T
+        assert np.arccos(np.clip(-z[2], -1, 1)) == pytest.approx(tilt, abs=1e-9)
+        assert y[2] == pytest.approx(np.sin(tilt), abs=1e-9)  # the thumb's side up
+        assert abs(x[2]) < 1e-9
+        center = np.array(meta["object_center"])
+        bearing = center[:2] - start[:2]
+        bearing /= np.linalg.norm(bearing)
+        if tilt > 0:  # facing -1: the palm faces back towards the start
+            assert z[:2] @ bearing == pytest.approx(-np.sin(tilt), abs=1e-9)
+        assert goal[2] >= 0.04 - 1e-9
+        # Without the shift, the site lies on the approach line through the aim point.
+        unshifted = goal[:3] - 0.02 * np.append(bearing, 0.0)
+        off_line = (unshifted - center) - ((unshifted - center) @ z) * z
+        assert np.linalg.norm(off_line) < 1e-9
+    # Tall objects keep their side grasp, bit for bit.
+    can = cylinder()
+    side_only = TrajectoryConfig(side_grasp_height=0.10, aim_height=0.75)
+    for seed in range(3):
+        a = sample_trajectory(can, side_only, rng=seed)
+        b = sample_trajectory(can, config, rng=seed)
+        assert np.array_equal(a.positions, b.positions)
+        assert np.array_equal(a.quaternions, b.quaternions)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -59,17 +60,19 @@ class TrajectoryConfig:
             grasp of a tall object puts the Mia's rigid fingertips on its rim; people grasp
             such objects from the side). ``None`` (the default) uses the start's line for
             every object, as seed 004 5.1.4 does.
-        low_grasp_tilt: objects lower than ``side_grasp_height`` (m, bounding box) are grasped
-            with the palm tilted this far (rad) from facing straight down, about the horizontal
-            axis across the start's bearing, the thumb's (+y) side up: ``None`` (default) keeps
-            the goal of seed 004 5.1.4. The goal's approach axis passes through the aim point.
+        low_grasp_tilt: objects lower than ``side_grasp_height`` (m, bounding box; every object
+            if that is ``None``) are grasped with the palm tilted this far (rad, 0 to pi / 2)
+            from facing straight down, about the horizontal axis across the start's bearing,
+            the thumb's (+y) side up; the goal's approach axis passes through the aim point.
+            ``None`` (the default) keeps the goal of seed 004 5.1.4. Why: a top grasp of a low
+            object puts the open Mia's thumb, 95 mm out of the palm, into the table; tilted
+            0.7 rad it reaches 39 mm below the grasp site (47 mm while closing), measured by
+            forward kinematics of the model.
         low_grasp_height: for those low grasps, the goal (grasp site) lies at least this high
             (m) above the table; a goal below is moved back along its approach axis.
         low_grasp_facing: -1: the palm faces down and back towards the start's side (fingers
             point away from the user, thumb near); +1: down and away.
         low_grasp_shift: horizontal shift (m) of the low goal along the start's bearing.
-        low_grasp_max_height: only objects lower than this (m, bounding box) get the tilted
-            low grasp; ``None``: every object below ``side_grasp_height``.
         surface_offset: distance (m) of the goal palm position from the mesh surface along the
             surface normal (seed 004 5.1.4, "a predefined offset"); 0.03 m is an assumption
             (about the Mia palm-to-fingertip depth when open, so the fingers can wrap).
@@ -118,7 +121,6 @@ class TrajectoryConfig:
     low_grasp_height: float = 0.0
     low_grasp_facing: int = -1
     low_grasp_shift: float = 0.0
-    low_grasp_max_height: float | None = None
     surface_offset: float = 0.03
     n_control_range: tuple[int, int] = (1, 3)
     control_spread: float = 0.15
@@ -149,13 +151,10 @@ class TrajectoryConfig:
         if self.side_grasp_height is not None:
             check_range("side_grasp_height", self.side_grasp_height, 0.0, 10.0, unit="m")
         if self.low_grasp_tilt is not None:
-            limit = 1.5707963267948966
-            check_range("low_grasp_tilt", self.low_grasp_tilt, -limit, limit, unit="rad")
+            check_range("low_grasp_tilt", self.low_grasp_tilt, 0.0, math.pi / 2, unit="rad")
         check_range("low_grasp_height", self.low_grasp_height, 0.0, 1.0, unit="m")
         if self.low_grasp_facing not in (-1, 1):
             raise ConfigError(f"low_grasp_facing must be -1 or 1; got {self.low_grasp_facing!r}")
-        if self.low_grasp_max_height is not None:
-            check_range("low_grasp_max_height", self.low_grasp_max_height, 0.0, 10.0, unit="m")
         check_range("low_grasp_shift", self.low_grasp_shift, -0.5, 0.5, unit="m")
         check_range("surface_offset", self.surface_offset, 0.0, 1.0, unit="m")
         n_lo, n_hi = self.n_control_range

@@ -272,23 +272,24 @@ def low_goal(
     """The goal of a low object: palm tilted ``config.low_grasp_tilt`` from facing down.
 
     The bearing b is the horizontal direction from the start to the aim point. The approach
-    axis z is ``cos(tilt) * down + facing * sin(tilt) * b`` (facing -1: the palm faces down and
-    back towards the start), the tool y axis is the world up projected normal to z (the thumb's
-    side up) and x = y x z lies horizontal. The goal lies ``surface_offset`` before the mesh
-    along the z line through the aim point, at least ``low_grasp_height`` above the table (moved
-    back along z otherwise), shifted ``low_grasp_shift`` along b.
+    axis is ``z = -cos(tilt) up + facing sin(tilt) b`` (facing -1: the palm faces down and back
+    towards the start), the tool y axis ``sin(tilt) up + facing cos(tilt) b`` (normal to z in
+    the vertical plane of b: the thumb's side up; ``facing b`` at tilt 0) and ``x = y x z``
+    lies horizontal. The goal lies ``surface_offset`` before the mesh along the z line through
+    the aim point, at least ``low_grasp_height`` above the table (moved back along z otherwise),
+    shifted ``low_grasp_shift`` along b.
     """
     up = np.array([0.0, 0.0, 1.0])
     h = np.array([center[0] - start[0], center[1] - start[1], 0.0])
     n = float(np.linalg.norm(h))
-    b = h / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
+    b = h / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])  # a start right above: any bearing
     tilt = float(config.low_grasp_tilt or 0.0)
-    z = np.cos(tilt) * -up + config.low_grasp_facing * np.sin(tilt) * b
-    z = z / np.linalg.norm(z)
-    y = up - (up @ z) * z
-    y = y / np.linalg.norm(y)
+    facing = config.low_grasp_facing
+    z = -np.cos(tilt) * up + facing * np.sin(tilt) * b
+    y = np.sin(tilt) * up + facing * np.cos(tilt) * b
     x = np.cross(y, z)
     rotation = np.stack([x, y, z], axis=-1)
+    # The ray starts 1 m back along the axis, outside any object of the catalog.
     origin = center - 1.0 * z
     locations, _, triangles = mesh.ray.intersects_location(origin[None], z[None])
     if len(locations):
@@ -354,11 +355,7 @@ def sample_trajectory(
     center[2] = low + cfg.aim_height * (high - low)
     table = float(as_array("table height", table_height, ()))
     side = cfg.side_grasp_height is not None and high - low >= cfg.side_grasp_height
-    tilted = (
-        cfg.low_grasp_tilt is not None
-        and not side
-        and (cfg.low_grasp_max_height is None or high - low < cfg.low_grasp_max_height)
-    )
+    tilted = cfg.low_grasp_tilt is not None and not side
     reason = ""
     for attempt in range(1, cfg.max_attempts + 1):
         p0 = sample_start_positions(center, cfg, gen, table_height=table, n=1)[0]

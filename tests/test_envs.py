@@ -162,6 +162,19 @@ def test_rule_based_baseline_grasps_cans(env: gym.Env) -> None:
     assert outcomes.count("success") >= 16, outcomes
 
 
+@pytest.mark.slow
+def test_rule_based_baseline_grasps_low_objects() -> None:
+    """Bowls and irregular shapes under 10 cm, grasped with the tilted palm (a top grasp put
+    the open thumb into the table in 29 of 40 episodes): measured 17 of 20 seeded episodes."""
+    low = ["bowl_00", "bowl_02", "bowl_03", "irregular_00", "irregular_01", "irregular_03"]
+    environment = make_env("mia_grasp", objects=low)
+    agent = make_baseline("rule_based", environment)
+    outcomes = [run_episode(environment, agent, seed)[2]["outcome"] for seed in range(20)]
+    environment.close()
+    assert outcomes.count("success") >= 14, outcomes
+    assert outcomes.count("table_collision") <= 3, outcomes
+
+
 def test_outcome_and_time_to_grasp_reported_at_episode_end(env: gym.Env) -> None:
     _, rewards, info = run_episode(env, make_baseline("close_at_goal", env), seed=0)
     assert info["outcome"] in OUTCOMES

@@ -58,12 +58,13 @@ BENCHES: tuple[Bench, ...] = (
     Bench(
         "env",
         "env.py",
-        ("--steps", "1000", "--episodes", "5"),
+        ("--steps", "3000", "--episodes", "20"),
         "env steps per second against bare physics + depth render; reset; baselines",
         (
             r"^env step",
             r"^unavoidable work",
             r"^ratio env step",
+            r"^  against each part",
             r"^reset:",
             r"^\| \w+ \| (seen|un)",
         ),

@@ -37,7 +37,7 @@ prosthesis_grasp/MiaGrasp-v0:
   state_hidden:
   - 64
   - 64
-  checkpoint_freq: 10000
+  checkpoint_freq: 25000
   eval_episodes: 20
   eval_seeds: 1
   torch_threads: 1

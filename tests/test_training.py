@@ -189,6 +189,27 @@ def test_saved_and_reloaded_policy_gives_identical_actions(tmp_path: Path) -> No
         assert torch.equal(p_before, p_after)
 
 
+def test_warm_start_builds_its_baselines_like_the_training_envs() -> None:
+    # With the wrist action the training envs take 6 values; the demonstrating baselines must
+    # be built on such an env (they were built on a default one and sent 3).
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from prosthesis_grasp.training.warmstart import warm_start
+
+    kwargs = {"n_points": 64, "n_imagined": 16, "wrist_correction": True}
+    config = load_config("mia_grasp", overrides={"n_envs": 1, "env_kwargs": kwargs})
+    venv = VecNormalize(
+        make_vec_env(config.env_id, config.env_kwargs, 1, "dummy"),
+        norm_obs_keys=list(config.norm_obs_keys),
+    )
+    model = build_model(config, venv, seed=0, tensorboard_log=None)
+    figures = warm_start(model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, kwargs)
+    assert figures["steps"] == 60 and np.isfinite(figures["action_mse"])
+    with pytest.raises(ConfigError, match=r"probe env's actions have shape \(3,\), the training"):
+        warm_start(model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, {})
+    venv.close()
+
+
 @pytest.mark.slow
 def test_evaluation_is_deterministic_and_writes_every_output(run_dir: Path, tmp_path: Path) -> None:
     results = [

@@ -245,6 +245,8 @@ def train(
                     config.warm_start_epochs,
                     config.batch_size,
                     config.gamma,
+                    config.env_id,
+                    config.env_kwargs,
                 )
                 _write_json(
                     run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures}

@@ -10,22 +10,39 @@ then hands the policy to PPO, which improves on it. Deterministic for a seed.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 import torch as th
 
+from prosthesis_grasp.errors import ConfigError
+
 __all__ = ["warm_start"]
 
 
-def _demonstrations(venv: Any, baseline: str, steps: int, gamma: float) -> dict[str, Any]:
-    from prosthesis_grasp.envs import make_env
+def _demonstrations(
+    venv: Any,
+    baseline: str,
+    steps: int,
+    gamma: float,
+    env_id: str,
+    env_kwargs: Mapping[str, Any],
+) -> dict[str, Any]:
     from prosthesis_grasp.policies.baselines import make_baseline
+    from prosthesis_grasp.training.vec import make_single_env
 
     n_envs = venv.num_envs
-    # Baselines read the hand spec, control rate and action shape from an env; one per
-    # training env keeps each one's per-episode state apart.
-    probe = make_env("mia_grasp")
+    # Baselines read the hand spec, control rate and action shape from an env: a probe built
+    # like the training envs (with the wrist action, another control rate, ...); one baseline
+    # per training env keeps each one's per-episode state apart.
+    probe = make_single_env(env_id, env_kwargs)
+    if probe.action_space.shape != venv.action_space.shape:
+        probe.close()
+        raise ConfigError(
+            f"warm start: the probe env's actions have shape {probe.action_space.shape}, the "
+            f"training envs' {venv.action_space.shape}; env {env_id!r} with {dict(env_kwargs)}"
+        )
     agents = [make_baseline(baseline, probe) for _ in range(n_envs)]
     probe.close()
     obs = venv.reset()
@@ -68,15 +85,19 @@ def warm_start(
     epochs: int,
     batch_size: int,
     gamma: float,
+    env_id: str,
+    env_kwargs: Mapping[str, Any],
     value_epochs: int = 20,
 ) -> dict[str, float]:
     """Collect ``steps`` demonstration steps from ``baseline`` and fit ``model.policy`` to them.
+
+    ``env_id`` and ``env_kwargs`` are the training envs' (the baselines are built on one).
 
     Returns:
         Figures for the run directory: demonstration steps and episodes, and the final action
         and value losses.
     """
-    demos = _demonstrations(venv, baseline, steps, gamma)
+    demos = _demonstrations(venv, baseline, steps, gamma, env_id, env_kwargs)
     policy = model.policy
     policy.set_training_mode(True)
     optimizer = policy.optimizer

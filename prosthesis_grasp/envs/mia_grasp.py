@@ -342,11 +342,14 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._open_hand_points: NDArray[np.float64] | None = None
         self._meshes: dict[tuple[str, float], Any] = {}
         self._renderer_model: mujoco.MjModel | None = None
-        # Step-path caches (see _substep_fractions, _substep_views, _geom_codes), filled on
-        # first use and keyed by what they were computed from.
+        # Step-path constants: the substep fractions per physics timestep (_substep_fractions);
+        # set at each reset, where the scene and MjData change: views of the mocap row and the
+        # controls (indexing data.mocap_pos and friends builds a new array object each time, 3
+        # per substep; measured 23 -> 16 us per step) and the geoms' codes as a Python list
+        # (fast to index one by one in _contacts).
         self._fractions_cache: tuple[float, int, NDArray[np.float64]] | None = None
-        self._views_cache: tuple[Any, ...] | None = None
-        self._codes_cache: tuple[CompiledScene, list[int]] | None = None
+        self._substep_views: tuple[NDArray[np.float64], ...] = ()
+        self._geom_codes: list[int] = []
         # The motor ranges as Python floats for _proprio.
         self._proprio_ranges = (
             self._m_low.tolist(),
@@ -399,6 +402,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self._data_model = model
         data = self.data
         mujoco.mj_resetData(model, data)
+        mocap = scene.mocap_id
+        self._substep_views = (data.mocap_pos[mocap], data.mocap_quat[mocap], data.ctrl)
+        self._geom_codes = scene.geom_code.tolist()
         obj = self.catalog.get(name)
         self._object_name, self._category = name, obj.category
 
@@ -558,7 +564,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if self.action_noise > 0.0:
             a = np.clip(a + rng.normal(0.0, 2.0 * self.action_noise, a.shape), -1.0, 1.0)
             unit_velocity = True
-        scene, data, model = self._scene, self.data, self._scene.model
+        data, model = self.data, self._scene.model
         n_motors = len(self._m_low)
         velocity = a[:n_motors]
 
@@ -603,10 +609,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if self.wrist_correction and np.any(self._wrist != 0.0):
             positions, quats = self._apply_wrist(positions, quats)
         ctrl = c0 + fractions * (c1 - c0)
-        # Views of the mocap row and the controls, cached per MjData: indexing data.mocap_pos
-        # and friends builds a new array object each time (3 per substep, 25 substeps).
-        # Measured: 23 -> 16 us per step (bench/env.py).
-        mocap_pos, mocap_quat, data_ctrl = self._substep_views(data, scene.mocap_id)
+        mocap_pos, mocap_quat, data_ctrl = self._substep_views
         step = mujoco.mj_step
         for k in range(n_sub):
             mocap_pos[:] = positions[k]
@@ -661,17 +664,6 @@ class MiaGraspEnv(gym.Env, EzPickle):
             cached = (timestep, n_sub, fractions[:, None])
             self._fractions_cache = cached
         return cached[1], cached[2]
-
-    def _substep_views(
-        self, data: mujoco.MjData, mocap: int
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Views of ``data``'s mocap position and quaternion rows and its controls, cached until
-        the episode's MjData (or mocap body) changes."""
-        cached = self._views_cache
-        if cached is None or cached[0] is not data or cached[1] != mocap:
-            cached = (data, mocap, data.mocap_pos[mocap], data.mocap_quat[mocap], data.ctrl)
-            self._views_cache = cached
-        return cached[2], cached[3], cached[4]
 
     @staticmethod
     def _unit_quats(quats: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -734,7 +726,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
             # cost more. Same tests: an object contact's other geom counts when it is the palm
             # or a finger; a table contact counts when its other geom is the palm or a finger.
             # Measured: 39 -> 6 us per step with 7 contacts (bench/env.py).
-            codes = self._geom_codes(scene)
+            codes = self._geom_codes
             hand_table: list[int] = []
             for i, (g1, g2) in enumerate(data.contact.geom[:n].tolist()):
                 c1, c2 = codes[g1], codes[g2]
@@ -758,14 +750,6 @@ class MiaGraspEnv(gym.Env, EzPickle):
             "grasp": "thumb" in groups and len(groups) >= 2,
             "table_force": table_force,
         }
-
-    def _geom_codes(self, scene: CompiledScene) -> list[int]:
-        """``scene.geom_code`` as a Python list (fast to index by one geom), cached per scene."""
-        cached = self._codes_cache
-        if cached is None or cached[0] is not scene:
-            cached = (scene, scene.geom_code.tolist())
-            self._codes_cache = cached
-        return cached[1]
 
     def _closure(self) -> float:
         """Mean closure of the motors as a fraction of their flexion ranges."""

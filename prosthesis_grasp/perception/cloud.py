@@ -106,9 +106,9 @@ def image_to_frame(
     """
     r_cam = as_array("camera rotation", cam_rot).reshape(3, 3)
     t_cam = as_array("camera position", cam_pos, (3,))
-    r_world = r_cam @ IMAGE_FROM_MUJOCO_CAMERA  # image frame to world
     if frame_pos is None or frame_rot is None:
-        return r_world.T.copy(), t_cam
+        return image_to_world(t_cam, r_cam)
+    r_world = r_cam @ IMAGE_FROM_MUJOCO_CAMERA  # image frame to world
     r_frame = as_array("frame rotation", frame_rot).reshape(3, 3)
     t_frame = as_array("frame position", frame_pos, (3,))
     rot = r_frame.T @ r_world

@@ -22,6 +22,7 @@ from prosthesis_grasp.trajectories.fov import CameraView, in_field_of_view
 from prosthesis_grasp.trajectories.poses import (
     GoalPose,
     InfeasibleTrajectoryError,
+    first_hit,
     goal_from_mesh,
     look_at_rotation,
     object_center,
@@ -291,16 +292,9 @@ def low_goal(
     rotation = np.stack([x, y, z], axis=-1)
     # The ray starts 1 m back along the axis, outside any object of the catalog.
     origin = center - 1.0 * z
-    locations, _, triangles = mesh.ray.intersects_location(origin[None], z[None])
-    if len(locations):
-        k = int(np.argmin((np.asarray(locations) - origin) @ z))
-        surface = np.asarray(locations[k], dtype=float)
-        normal = np.asarray(mesh.face_normals[triangles[k]], dtype=float)
-        if normal @ z > 0.0:
-            normal = -normal
-        hit = True
-    else:
-        surface, normal, hit = center.copy(), -z, False
+    first = first_hit(mesh, origin, z)
+    surface, normal = first if first is not None else (center.copy(), -z)
+    hit = first is not None
     pos = surface - config.surface_offset * z
     floor = table_height + config.low_grasp_height
     if pos[2] < floor:

@@ -17,6 +17,7 @@ __all__ = [
     "V_AUX",
     "GoalPose",
     "InfeasibleTrajectoryError",
+    "first_hit",
     "goal_from_mesh",
     "goal_rotation",
     "look_at_rotation",
@@ -195,6 +196,29 @@ class GoalPose:
     hit: bool
 
 
+def first_hit(
+    mesh: trimesh.Trimesh,
+    origin: NDArray[np.float64],
+    direction: NDArray[np.float64],
+    max_distance: float = np.inf,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The first point (m) where the ray ``origin + t direction`` (unit direction, ``0 <= t <=
+    max_distance``) meets the mesh, and the face normal there turned against the ray (towards
+    the ray's origin, whatever the winding: the palm approaches from that side); ``None`` if
+    it misses. All triangles at once (trimesh ray queries)."""
+    locations, _, triangles = mesh.ray.intersects_location(
+        origin[None], direction[None], multiple_hits=True
+    )
+    distances = (np.asarray(locations) - origin) @ direction if len(locations) else np.empty(0)
+    within = distances <= max_distance + 1e-9
+    if not np.any(within):
+        return None
+    k = int(np.flatnonzero(within)[np.argmin(distances[within])])
+    surface = np.asarray(locations[k], dtype=float)
+    normal = np.asarray(mesh.face_normals[triangles[k]], dtype=float)
+    return surface, (-normal if normal @ direction > 0.0 else normal)
+
+
 def goal_from_mesh(
     mesh: trimesh.Trimesh,
     start_position: ArrayLike,
@@ -227,18 +251,9 @@ def goal_from_mesh(
     if length < 1e-9:
         raise ConfigError(f"start position must differ from the object centre; got {p0.tolist()}")
     direction = line / length
-    locations, _, triangles = mesh.ray.intersects_location(
-        p0[None], direction[None], multiple_hits=True
-    )
-    distances = (np.asarray(locations) - p0) @ direction if len(locations) else np.empty(0)
-    on_segment = distances <= length + 1e-9
-    if np.any(on_segment):
-        k = int(np.flatnonzero(on_segment)[np.argmin(distances[on_segment])])
-        surface = np.asarray(locations[k], dtype=float)
-        normal = np.asarray(mesh.face_normals[triangles[k]], dtype=float)
-        # Face the start whatever the winding: the palm approaches from the start's side.
-        if normal @ direction > 0.0:
-            normal = -normal
+    first = first_hit(mesh, p0, direction, max_distance=length)
+    if first is not None:
+        surface, normal = first
         hit = True
     else:
         closest, _, _ = trimesh.proximity.closest_point(mesh, p0[None])

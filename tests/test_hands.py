@@ -430,7 +430,7 @@ def test_demo_writes_report_video_and_picture(tmp_path: Path) -> None:
 
 
 def test_servo_targets_equal_each_couplings_law() -> None:
-    # servo_targets evaluates the couplings as arrays (and remembers its last result): it must
+    # servo_targets evaluates the couplings as arrays: it must
     # equal Coupling.joint_target coupling by coupling, and hand out copies.
     spec = mia_right()
     motors = MotorModel(spec)

@@ -56,7 +56,6 @@ class MotorModel:
         self._servo_high = np.array([np.inf if c.clip is None else c.clip[1] for c in self._servos])
         self.positions = np.zeros(len(spec.motors))
         self._targets = np.zeros(len(spec.motors))
-        self._servo_cache: tuple[bytes, NDArray[np.float64]] | None = None
         self.reset()
 
     # ------------------------------------------------------------------------------ state
@@ -182,22 +181,8 @@ class MotorModel:
     def servo_targets(self, positions: ArrayLike | None = None) -> NDArray[np.float64]:
         """Targets (rad) of the MJCF position servos, in actuator order, for motor positions
         (default: the current set-points)."""
-        if positions is not None:
-            return self._servo_law(self._vector("motor positions", positions))
-        q = self.positions
-        if type(q) is not np.ndarray or q.dtype != np.float64:
-            return self._servo_law(np.asarray(q, dtype=np.float64))
-        # The environment asks for the current set-points' targets twice per step, the first
-        # time for the positions the previous step ended with: remember the last result by the
-        # positions' value (bytes, so -0.0 and NaN payloads count as different values).
-        # Measured: 6 -> 1.5 us for a repeat.
-        key = q.tobytes()
-        cached = self._servo_cache
-        if cached is not None and cached[0] == key:
-            return cached[1].copy()
-        targets = self._servo_law(q)
-        self._servo_cache = (key, targets.copy())
-        return targets
+        q = self.positions if positions is None else self._vector("motor positions", positions)
+        return self._servo_law(np.asarray(q, dtype=np.float64))
 
     def _servo_law(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coupling.joint_target of every servo coupling, vectorised."""

@@ -12,8 +12,10 @@ sees (the fused cloud and the task vector) plus the hand spec, never the simulat
 - :class:`CloseAtGoalBaseline`: keep the hand open and close the cylindrical grasp when the
   approach reaches its goal (the user's timing, no vision).
 
-Both scripted grasps close the motors synchronised (every motor arrives at once), as a
-prosthesis controller that coordinates its digits does.
+Both scripted grasps close the thumb alone for one control period (``thumb_lead``, 0.05 s at
+20 Hz), then every motor synchronised (all arrive at once), as a prosthesis controller that
+coordinates its digits does: the thumb's head start keeps the faster fingers from reaching the
+object first and tipping it away from the palm.
 - :class:`RandomBaseline`: uniform random motor velocities (seeded).
 """
 
@@ -26,11 +28,12 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from prosthesis_grasp._checks import check_choice
+from prosthesis_grasp._checks import check_choice, check_range
 from prosthesis_grasp.hands import HandSpec
 
 __all__ = [
     "BASELINES",
+    "THUMB_LEAD",
     "CloseAtGoalBaseline",
     "RandomBaseline",
     "RuleBasedBaseline",
@@ -42,6 +45,12 @@ __all__ = [
 HAND_MARGIN = 0.025
 #: Fewest object points needed to trust a shape estimate.
 MIN_OBJECT_POINTS = 20
+#: How long (s) the thumb closes alone before the other motors start. Measured with
+#: close-at-goal on 320 development episodes (base seeds 5000 and 6000, 80 per split each; not
+#: the selection or report episodes): synchronised 70.9 %, lead 0.05 s 75.3 % (pushes 49 -> 29),
+#: 0.10 s 72.5 % (seed 5000 only) and 0.15 s 70.0 %: longer leads press tilted low grasps into
+#: the table (table collisions 3 -> 12-14 of 80 unseen).
+THUMB_LEAD = 0.05
 
 
 def _unwrapped(env: gym.Env) -> Any:
@@ -51,7 +60,7 @@ def _unwrapped(env: gym.Env) -> Any:
 class _Scripted:
     """Common part: motor targets -> normalised velocity actions at full speed."""
 
-    def __init__(self, env: gym.Env) -> None:
+    def __init__(self, env: gym.Env, thumb_lead: float = THUMB_LEAD) -> None:
         base = _unwrapped(env)
         self.spec: HandSpec = base.spec_hand
         self.dt = float(base.control_dt)
@@ -59,6 +68,34 @@ class _Scripted:
         self.low = np.array([m.range[0] for m in self.spec.motors])
         self.high = np.array([m.range[1] for m in self.spec.motors])
         self.speed = np.array([m.max_speed for m in self.spec.motors])
+        check_range("thumb_lead", thumb_lead, 0.0, 1.0, unit="s")
+        self.thumb_lead = float(thumb_lead)
+        #: Control periods the thumb closes alone (the lead rounded to the control rate).
+        self.lead_steps = round(self.thumb_lead / self.dt)
+        self.thumb = np.array([m.finger_group == "thumb" for m in self.spec.motors])
+        self.closing_steps = 0
+        self.last_phase = 1.0
+
+    def _new_episode(self, obs: dict[str, NDArray]) -> bool:
+        """Whether ``obs`` starts a new episode (the approach phase fell back); resets the
+        closing count when it does."""
+        phase = float(obs["task"][0])
+        new = phase < self.last_phase - 0.5
+        self.last_phase = phase
+        if new:
+            self.closing_steps = 0
+        return new
+
+    def _close(self, obs: dict[str, NDArray], target: NDArray[np.float64]) -> NDArray[np.float32]:
+        """One closing step towards ``target``: the thumb alone at full speed for the first
+        ``lead_steps`` periods, then :meth:`_synchronised`."""
+        self.closing_steps += 1
+        action = self._synchronised(obs, target)
+        if self.closing_steps <= self.lead_steps:
+            n = len(target)
+            thumb = self.thumb & (action[:n] != 0.0)
+            action[:n] = np.where(thumb, np.sign(action[:n]), 0.0)
+        return action
 
     def _positions(self, obs: dict[str, NDArray]) -> NDArray[np.float64]:
         n = len(self.low)
@@ -94,14 +131,17 @@ class _Scripted:
 class CloseAtGoalBaseline(_Scripted):
     """Open until the approach's goal, then close the cylindrical grasp fully."""
 
-    def __init__(self, env: gym.Env, preset: str = "cylindrical") -> None:
-        super().__init__(env)
+    def __init__(
+        self, env: gym.Env, preset: str = "cylindrical", thumb_lead: float = THUMB_LEAD
+    ) -> None:
+        super().__init__(env, thumb_lead)
         self.target = self.full_closure(preset)
         self.open = np.zeros(len(self.low))
 
     def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
+        self._new_episode(obs)
         if float(obs["task"][1]) <= 0.0:
-            return self._synchronised(obs, self.target), None
+            return self._close(obs, self.target), None
         return self._towards(obs, self.open), None
 
 
@@ -125,6 +165,7 @@ class RuleBasedBaseline(_Scripted):
         small: objects whose largest visible extent is under this (m) get a pinch.
         round_ratio: a visible patch at least this wide for its length may be round ...
         curved: ... and is, when its depth is at least this fraction of its width (spherical).
+        thumb_lead: how long (s) the thumb closes alone before the other motors.
     """
 
     def __init__(
@@ -134,13 +175,13 @@ class RuleBasedBaseline(_Scripted):
         small: float = 0.04,
         round_ratio: float = 0.75,
         curved: float = 0.25,
+        thumb_lead: float = THUMB_LEAD,
     ) -> None:
-        super().__init__(env)
+        super().__init__(env, thumb_lead)
         self.reach, self.small, self.round_ratio, self.curved = reach, small, round_ratio, curved
         self.grasp_site = self.spec.grasp_site.pose.pos.copy()
         self.closing: NDArray[np.float64] | None = None
         self.preset = "cylindrical"
-        self.last_phase = 1.0
 
     def classify(self, points: NDArray[np.float64]) -> str:
         """The preset for an object's visible points (hand frame, m).
@@ -168,10 +209,8 @@ class RuleBasedBaseline(_Scripted):
         return observed[gap > HAND_MARGIN]
 
     def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
-        phase = float(obs["task"][0])
-        if phase < self.last_phase - 0.5:
-            self.closing = None  # a new episode began
-        self.last_phase = phase
+        if self._new_episode(obs):
+            self.closing = None
         if self.closing is None:
             points = self.object_points(obs)
             near = bool(len(points)) and (
@@ -182,7 +221,7 @@ class RuleBasedBaseline(_Scripted):
             if near or float(obs["task"][1]) <= 0.0:
                 self.closing = self.full_closure(self.preset)
         if self.closing is not None:
-            return self._synchronised(obs, self.closing), None
+            return self._close(obs, self.closing), None
         return self._towards(obs, np.zeros(len(self.low))), None
 
 

@@ -165,14 +165,70 @@ def test_rule_based_baseline_grasps_cans(env: gym.Env) -> None:
 @pytest.mark.slow
 def test_rule_based_baseline_grasps_low_objects() -> None:
     """Bowls and irregular shapes under 10 cm, grasped with the tilted palm (a top grasp put
-    the open thumb into the table in 29 of 40 episodes): measured 17 of 20 seeded episodes."""
+    the open thumb into the table in 29 of 40 episodes): measured 15 of 20 seeded episodes,
+    4 table collisions (17 and 1 without the thumb's lead, which presses some of these
+    grasps into the table and is kept for what it saves on balls and side grasps)."""
     low = ["bowl_00", "bowl_02", "bowl_03", "irregular_00", "irregular_01", "irregular_03"]
     environment = make_env("mia_grasp", objects=low)
     agent = make_baseline("rule_based", environment)
     outcomes = [run_episode(environment, agent, seed)[2]["outcome"] for seed in range(20)]
     environment.close()
     assert outcomes.count("success") >= 14, outcomes
-    assert outcomes.count("table_collision") <= 3, outcomes
+    assert outcomes.count("table_collision") <= 5, outcomes
+
+
+def _first_closing_actions(env: gym.Env, agent, seed: int, n: int) -> list[np.ndarray]:
+    """The agent's first ``n`` actions from the step the approach reaches its goal."""
+    obs, _ = env.reset(seed=seed)
+    actions: list[np.ndarray] = []
+    while len(actions) < n:
+        action, _ = agent.predict(obs)
+        if float(obs["task"][1]) <= 0.0:
+            actions.append(action)
+        obs, _, terminated, truncated, _ = env.step(action)
+        assert not (terminated or truncated), "the episode ended before the grasp closed"
+    return actions
+
+
+def test_scripted_closing_leads_with_the_thumb(env: gym.Env) -> None:
+    """At the goal the thumb closes alone, at full speed, for one control period (0.05 s at
+    20 Hz); then every motor moves, synchronised. A second episode leads again."""
+    from prosthesis_grasp.policies.baselines import THUMB_LEAD, CloseAtGoalBaseline
+
+    agent = CloseAtGoalBaseline(env)
+    assert THUMB_LEAD == 0.05 and agent.lead_steps == 1
+    for seed in (0, 1):
+        lead, after = _first_closing_actions(env, agent, seed, 2)
+        np.testing.assert_array_equal(lead, [1.0, 0.0, 0.0])
+        assert np.all(after != 0.0) and np.max(np.abs(after)) == pytest.approx(1.0)
+    lead, _ = _first_closing_actions(env, CloseAtGoalBaseline(env, thumb_lead=0.0), 0, 2)
+    assert np.all(lead != 0.0)  # no lead: synchronised from the first step
+
+
+@pytest.mark.slow
+def test_thumb_lead_keeps_the_ball_in_the_palm() -> None:
+    """Closed synchronised, the index reaches the unseen 10 cm ball before the thumb and rolls
+    it away; with the thumb's lead close-at-goal grasps it. Measured on seeds 0-9: 10 of 10
+    with the lead, 7 of 10 without (2 timeouts, 1 push)."""
+    from prosthesis_grasp.policies.baselines import CloseAtGoalBaseline
+
+    environment = make_env("mia_grasp", objects=["ball_02"])
+    successes = {}
+    for lead in (0.05, 0.0):
+        agent = CloseAtGoalBaseline(environment, thumb_lead=lead)
+        outcomes = [run_episode(environment, agent, seed)[2]["outcome"] for seed in range(10)]
+        successes[lead] = outcomes.count("success")
+    environment.close()
+    assert successes[0.05] >= 9 and successes[0.05] > successes[0.0], successes
+
+
+def test_thumb_lead_out_of_range_is_rejected(env: gym.Env) -> None:
+    from prosthesis_grasp.policies.baselines import CloseAtGoalBaseline, RuleBasedBaseline
+
+    with pytest.raises(ConfigError, match=r"thumb_lead must lie in \[0, 1\] s; got -0.1 s"):
+        CloseAtGoalBaseline(env, thumb_lead=-0.1)
+    with pytest.raises(ConfigError, match=r"thumb_lead must lie in \[0, 1\] s; got nan s"):
+        RuleBasedBaseline(env, thumb_lead=float("nan"))
 
 
 def test_outcome_and_time_to_grasp_reported_at_episode_end(env: gym.Env) -> None:

@@ -100,6 +100,10 @@ def test_rule_based_baseline_closes_at_the_goal_through_the_adapter():
     far[:, :3] = [0.5, 0.5, 0.5]
     assert np.all(policy(far, np.zeros(3)) == 0.0)  # open before the goal
     session.time_to_goal = lambda: 0.0
+    assert baseline.lead_steps >= 1
+    for _ in range(baseline.lead_steps):  # the thumb's lead: it closes alone
+        lead = policy(far, np.zeros(3))
+        assert lead[0] > 0.0 and lead[1] == 0.0 and lead[2] == 0.0
     closing = policy(far, np.zeros(3))
     assert closing[1] > 0.0 and closing[2] < 0.0  # cylindrical: MRL flexes, index opposes
 

@@ -42,5 +42,5 @@ prosthesis_grasp/MiaGrasp-v0:
   eval_seeds: 1
   torch_threads: 1
   warm_start_baseline: close_at_goal
-  warm_start_steps: 16000
+  warm_start_steps: 24000
   warm_start_epochs: 10

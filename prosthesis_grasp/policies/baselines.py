@@ -11,12 +11,12 @@ sees (the fused cloud and the task vector) plus the hand spec, never the simulat
   goal.
 - :class:`CloseAtGoalBaseline`: keep the hand open and close the cylindrical grasp when the
   approach reaches its goal (the user's timing, no vision).
+- :class:`RandomBaseline`: uniform random motor velocities (seeded).
 
 Both scripted grasps close the thumb alone for one control period (``thumb_lead``, 0.05 s at
 20 Hz), then every motor synchronised (all arrive at once), as a prosthesis controller that
 coordinates its digits does: the thumb's head start keeps the faster fingers from reaching the
 object first and tipping it away from the palm.
-- :class:`RandomBaseline`: uniform random motor velocities (seeded).
 """
 
 from __future__ import annotations
@@ -47,9 +47,9 @@ HAND_MARGIN = 0.025
 MIN_OBJECT_POINTS = 20
 #: How long (s) the thumb closes alone before the other motors start. Measured with
 #: close-at-goal on 320 development episodes (base seeds 5000 and 6000, 80 per split each; not
-#: the selection or report episodes): synchronised 70.9 %, lead 0.05 s 75.3 % (pushes 49 -> 29),
-#: 0.10 s 72.5 % (seed 5000 only) and 0.15 s 70.0 %: longer leads press tilted low grasps into
-#: the table (table collisions 3 -> 12-14 of 80 unseen).
+#: the selection or report episodes): synchronised 70.9 %, lead 0.05 s 75.3 % (pushes 49 -> 29);
+#: on seed 5000 alone 0.10 s 72.5 % and 0.15 s 70.0 %: longer leads press tilted low grasps into
+#: the table (table collisions 2 -> 12-14 of 80 unseen).
 THUMB_LEAD = 0.05
 
 
@@ -68,8 +68,7 @@ class _Scripted:
         self.low = np.array([m.range[0] for m in self.spec.motors])
         self.high = np.array([m.range[1] for m in self.spec.motors])
         self.speed = np.array([m.max_speed for m in self.spec.motors])
-        check_range("thumb_lead", thumb_lead, 0.0, 1.0, unit="s")
-        self.thumb_lead = float(thumb_lead)
+        self.thumb_lead = check_range("thumb_lead", thumb_lead, 0.0, 1.0, unit="s")
         #: Control periods the thumb closes alone (the lead rounded to the control rate).
         self.lead_steps = round(self.thumb_lead / self.dt)
         self.thumb = np.array([m.finger_group == "thumb" for m in self.spec.motors])
@@ -93,8 +92,7 @@ class _Scripted:
         action = self._synchronised(obs, target)
         if self.closing_steps <= self.lead_steps:
             n = len(target)
-            thumb = self.thumb & (action[:n] != 0.0)
-            action[:n] = np.where(thumb, np.sign(action[:n]), 0.0)
+            action[:n] = np.where(self.thumb, np.sign(action[:n]), 0.0)
         return action
 
     def _positions(self, obs: dict[str, NDArray]) -> NDArray[np.float64]:

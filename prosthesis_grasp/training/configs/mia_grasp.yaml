@@ -51,8 +51,9 @@ prosthesis_grasp/MiaGrasp-v0:
   # Behaviour-cloning warm start from the close-at-goal baseline (training/warmstart.py): from a
   # random policy PPO reached 17-23 % success on seen objects after 75k steps here, against the
   # baseline's 58 %; imitating the baseline first, then improving on it, fits the CPU budget.
-  # 24,000 steps (about 390 episodes): from 16,000 the imitation stayed 5 points below the
-  # baseline it imitated (65 against 70 % on the report episodes).
+  # 24,000 steps (406 episodes; was 16,000): action MSE 0.026 -> 0.011, yet the imitation still
+  # scores below the baseline it imitates (64.4 against 73.8 % seen on the report episodes);
+  # PPO closes that gap within 25k steps.
   warm_start_baseline: close_at_goal
   warm_start_steps: 24000
   warm_start_epochs: 10

@@ -68,6 +68,11 @@ class TrainConfig:
     Attributes:
         env_id: gymnasium id of the environment.
         env_kwargs: keyword arguments of the env (``split``, ``n_points``, ``camera``, ...).
+        env_variants: per-worker changes to ``env_kwargs`` for training only: worker ``i``
+            adds ``env_variants[i % len(env_variants)]`` (``{}`` = nominal), so one run can
+            train on the conditions it is deployed in (the EMG trigger, sensor noise) beside
+            the nominal env; evaluation and the warm start's baseline probe use
+            ``env_kwargs``. Empty: every worker nominal.
         n_envs: number of parallel envs.
         vec_env: ``dummy`` (one process) or ``subproc`` (one process per env).
         normalize: wrap the envs in ``VecNormalize``.
@@ -103,6 +108,7 @@ class TrainConfig:
 
     env_id: str = DEFAULT_ENV_ID
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    env_variants: tuple[Mapping[str, Any], ...] = ()
     n_envs: int = 2
     vec_env: str = "dummy"
     normalize: bool = True
@@ -139,6 +145,12 @@ class TrainConfig:
         if not isinstance(self.env_kwargs, Mapping):
             raise ConfigError(f"env_kwargs must be a mapping; got {self.env_kwargs!r}")
         object.__setattr__(self, "env_kwargs", dict(self.env_kwargs))
+        variants = self.env_variants
+        if isinstance(variants, Mapping | str | bytes) or not isinstance(variants, Sequence):
+            raise ConfigError(f"env_variants must be a list of mappings; got {variants!r}")
+        if not all(isinstance(v, Mapping) for v in variants):
+            raise ConfigError(f"env_variants must be a list of mappings; got {list(variants)!r}")
+        object.__setattr__(self, "env_variants", tuple(dict(v) for v in variants))
         _positive_int("n_envs", self.n_envs)
         check_choice("vec_env kind", self.vec_env, VEC_ENVS)
         keys = self.norm_obs_keys
@@ -218,6 +230,8 @@ class TrainConfig:
                 value = list(value)
             elif isinstance(value, Mapping):
                 value = dict(value)
+            if f.name == "env_variants":
+                value = [dict(v) for v in value]
             out[f.name] = value
         return out
 

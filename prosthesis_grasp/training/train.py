@@ -213,6 +213,7 @@ def train(
         config.vec_env,
         run_dir / "monitor",
         append=checkpoint is not None,
+        variants=config.env_variants,
     )
     try:
         if config.normalize:

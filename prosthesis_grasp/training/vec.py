@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -76,6 +76,7 @@ def make_vec_env(
     monitor_dir: Path | None = None,
     *,
     append: bool = False,
+    variants: Sequence[Mapping[str, Any]] = (),
 ) -> Any:
     """Return a ``DummyVecEnv`` or ``SubprocVecEnv`` of ``n_envs`` Monitor-wrapped envs.
 
@@ -89,6 +90,8 @@ def make_vec_env(
         kind: ``dummy`` or ``subproc``.
         monitor_dir: folder for the ``<i>.monitor.csv`` episode logs (``None``: none written).
         append: append to existing episode logs (when resuming a run).
+        variants: per-env changes to ``env_kwargs``: env ``i`` adds
+            ``variants[i % len(variants)]`` (see ``TrainConfig.env_variants``).
 
     Raises:
         UnknownNameError: ``kind`` is not one of :data:`VEC_ENVS`.
@@ -101,7 +104,9 @@ def make_vec_env(
         Path(monitor_dir).mkdir(parents=True, exist_ok=True)
     for rank in range(n_envs):
         monitor_file = None if monitor_dir is None else str(Path(monitor_dir) / str(rank))
-        factories.append(EnvFactory(env_id, dict(env_kwargs or {}), monitor_file, append))
+        variant = variants[rank % len(variants)] if variants else {}
+        kwargs = {**dict(env_kwargs or {}), **variant}
+        factories.append(EnvFactory(env_id, kwargs, monitor_file, append))
     if kind == "subproc":
         return SubprocVecEnv(factories)
     return DummyVecEnv(factories)

@@ -12,6 +12,14 @@ prosthesis_grasp/MiaGrasp-v0:
     n_points: 256
     n_imagined: 64
     control_hz: 20.0
+  # Training only, per worker: one env with 3 % observation noise, one with the simulated EMG
+  # trigger, the conditions the policy is deployed in (the demo runs it with the trigger).
+  # Trained nominal only (ppo_v5), the policy fell to 17.5 % at 10 % observation noise (83.3 %
+  # nominal, 40 x 3 seen episodes) and timed out more with the trigger's states (10.6 against
+  # 5.6 % of 160 unseen episodes).
+  env_variants:
+  - obs_noise: 0.03
+  - emg: simulated
   # Two cores: one env process per core.
   n_envs: 2
   vec_env: subproc

@@ -189,6 +189,30 @@ def test_saved_and_reloaded_policy_gives_identical_actions(tmp_path: Path) -> No
         assert torch.equal(p_before, p_after)
 
 
+def test_vec_env_workers_take_their_variants() -> None:
+    # Worker i adds variants[i % len(variants)] to the shared kwargs (training on the
+    # deployment conditions beside the nominal env); the shared kwargs stay in every worker.
+    venv = make_vec_env(
+        "prosthesis_grasp/MiaGrasp-v0",
+        {"n_points": 64, "n_imagined": 16},
+        3,
+        "dummy",
+        variants=[{"obs_noise": 0.03}, {"emg": "simulated"}],
+    )
+    workers = [env.unwrapped for env in venv.envs]
+    assert [(w.obs_noise, w._emg_mode) for w in workers] == [
+        (0.03, None),
+        (0.0, "simulated"),
+        (0.03, None),
+    ]
+    assert all(w.perception_config.n_observed == 64 for w in workers)
+    # The trigger's worker starts idle, the nominal one engaged.
+    venv.reset()
+    assert workers[1]._trigger_state().name == "IDLE"
+    assert workers[0]._trigger_state().name == "ENGAGED"
+    venv.close()
+
+
 def test_warm_start_builds_its_baselines_like_the_training_envs() -> None:
     # With the wrist action the training envs take 6 values; the demonstrating baselines must
     # be built on such an env (they were built on a default one and sent 3).

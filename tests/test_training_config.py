@@ -80,6 +80,20 @@ def test_invalid_values(changes: dict, message: str) -> None:
         TrainConfig(**changes)
 
 
+def test_env_variants_round_trip_and_shipped_workers() -> None:
+    config = load_config("mia_grasp")
+    # The shipped config trains one worker with observation noise, one with the EMG trigger.
+    assert config.env_variants == ({"obs_noise": 0.03}, {"emg": "simulated"})
+    assert TrainConfig.from_dict(config.to_dict()) == config
+    assert config.to_dict()["env_variants"] == [{"obs_noise": 0.03}, {"emg": "simulated"}]
+
+
+@pytest.mark.parametrize("variants", [{"emg": "simulated"}, [1], "emg"])
+def test_env_variants_must_be_mappings(variants: object) -> None:
+    with pytest.raises(ConfigError, match=r"env_variants must be a list of mappings; got"):
+        TrainConfig(env_variants=variants)  # type: ignore[arg-type]
+
+
 def test_unknown_config_name() -> None:
     with pytest.raises(UnknownNameError, match=r"no config file 'nope'; .* mia_grasp"):
         config_path("nope")

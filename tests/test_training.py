@@ -213,6 +213,48 @@ def test_vec_env_workers_take_their_variants() -> None:
     venv.close()
 
 
+def test_dagger_rounds_label_the_policy_states_with_the_baseline() -> None:
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from prosthesis_grasp.training import warmstart
+
+    kwargs = {"n_points": 64, "n_imagined": 16}
+    config = load_config("mia_grasp", overrides={"n_envs": 1, "env_kwargs": kwargs})
+    # Observations left raw here, so that the visited states can be read.
+    venv = VecNormalize(make_vec_env(config.env_id, kwargs, 1, "dummy"), norm_obs=False)
+    agents = warmstart._make_baselines(venv, "close_at_goal", config.env_id, kwargs)
+
+    class KeepOpen:
+        """An actor that never closes: DAgger's states come from it, its labels must not."""
+
+        def predict(self, obs: dict, deterministic: bool = True) -> tuple[np.ndarray, None]:
+            return -np.ones((1, 3), np.float32), None
+
+    visited = warmstart._demonstrations(venv, agents, 300, 0.99, actor=KeepOpen())
+    # The open hand never grasps, but the baseline's labels close it at the goal (its thumb
+    # motor at +1, the signed index at -1).
+    assert visited["episodes"] >= 1 and visited["successes"] == 0
+    assert np.any(visited["actions"][:, 0] == 1.0)
+    # The states are the actor's: every motor stayed at its open end (-1 normalised, the index
+    # at its middle, 0, being signed).
+    np.testing.assert_allclose(visited["obs"]["proprio"][:, :2], -1.0, atol=0.05)
+
+    model = build_model(config, venv, seed=0, tensorboard_log=None)
+    figures = warmstart.warm_start(
+        model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, kwargs,
+        value_epochs=1, dagger_rounds=2, dagger_steps=40,
+    )  # fmt: skip
+    assert figures["steps"] == 60 + 2 * 40
+    assert [r["steps"] for r in figures["dagger_rounds"]] == [40, 40]
+    assert np.isfinite(figures["action_mse"]) and np.isfinite(figures["value_mse"])
+    with pytest.raises(ConfigError, match=r"got 1 rounds of 0 steps"):
+        warmstart.warm_start(
+            model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, kwargs,
+            dagger_rounds=1, dagger_steps=0,
+        )  # fmt: skip
+    venv.close()
+
+
 def test_warm_start_builds_its_baselines_like_the_training_envs() -> None:
     # With the wrist action the training envs take 6 values; the demonstrating baselines must
     # be built on such an env (they were built on a default one and sent 3).

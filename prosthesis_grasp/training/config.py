@@ -104,6 +104,10 @@ class TrainConfig:
             actions the policy imitates before PPO starts (behaviour cloning); ``None``: none.
         warm_start_steps: env steps (summed over envs) of the baseline's demonstrations.
         warm_start_epochs: passes of the imitation fit over the demonstrations.
+        warm_start_dagger_rounds: DAgger rounds after the first fit: the policy drives the
+            envs, the baseline labels the states it visits, the policy is refitted on all
+            labels (0: behaviour cloning only).
+        warm_start_dagger_steps: env steps (summed over envs) of each DAgger round.
     """
 
     env_id: str = DEFAULT_ENV_ID
@@ -138,6 +142,8 @@ class TrainConfig:
     warm_start_baseline: str | None = None
     warm_start_steps: int = 0
     warm_start_epochs: int = 10
+    warm_start_dagger_rounds: int = 0
+    warm_start_dagger_steps: int = 0
 
     def __post_init__(self) -> None:
         if not isinstance(self.env_id, str) or not self.env_id:
@@ -191,6 +197,13 @@ class TrainConfig:
         _positive_int("torch_threads", self.torch_threads)
         _positive_int("warm_start_steps", self.warm_start_steps, allow_zero=True)
         _positive_int("warm_start_epochs", self.warm_start_epochs)
+        _positive_int("warm_start_dagger_rounds", self.warm_start_dagger_rounds, allow_zero=True)
+        _positive_int("warm_start_dagger_steps", self.warm_start_dagger_steps, allow_zero=True)
+        if self.warm_start_dagger_rounds > 0 and self.warm_start_dagger_steps < self.n_envs:
+            raise ConfigError(
+                f"warm_start_dagger_steps must be at least n_envs = {self.n_envs} with DAgger "
+                f"rounds; got {self.warm_start_dagger_steps}"
+            )
         if self.warm_start_baseline is not None:
             check_choice(
                 "warm-start baseline", self.warm_start_baseline, ("rule_based", "close_at_goal")

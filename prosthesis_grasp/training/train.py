@@ -248,6 +248,8 @@ def train(
                     config.gamma,
                     config.env_id,
                     config.env_kwargs,
+                    dagger_rounds=config.warm_start_dagger_rounds,
+                    dagger_steps=config.warm_start_dagger_steps,
                 )
                 _write_json(
                     run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures}

@@ -6,6 +6,15 @@ with a baseline (through the same ``VecNormalize`` wrapper, so the normalisation
 the observations are those PPO then sees), fits the policy's mean action to the baseline's
 actions (mean squared error) and the value head to the demonstrations' discounted returns,
 then hands the policy to PPO, which improves on it. Deterministic for a seed.
+
+Behaviour cloning alone learns the baseline's actions on the baseline's own states; the
+imitation's small errors (a finger drifting closed on the approach, a late start of the
+closing) lead it into states the demonstrations never held. DAgger (Ross, Gordon and Bagnell,
+AISTATS 2011) fixes that: after the first fit, the policy drives the envs for
+``dagger_rounds`` rounds of ``dagger_steps`` steps while the baseline labels every state it
+visits with its own action, and the policy is refitted on all the labels gathered so far.
+The baselines read only the observation (and the time since their closing began), so their
+labels on the policy's states are what they would do there.
 """
 
 from __future__ import annotations
@@ -21,14 +30,9 @@ from prosthesis_grasp.errors import ConfigError
 __all__ = ["warm_start"]
 
 
-def _demonstrations(
-    venv: Any,
-    baseline: str,
-    steps: int,
-    gamma: float,
-    env_id: str,
-    env_kwargs: Mapping[str, Any],
-) -> dict[str, Any]:
+def _make_baselines(
+    venv: Any, baseline: str, env_id: str, env_kwargs: Mapping[str, Any]
+) -> list[Any]:
     from prosthesis_grasp.policies.baselines import make_baseline
     from prosthesis_grasp.training.vec import make_single_env
 
@@ -45,10 +49,23 @@ def _demonstrations(
         )
     agents = [make_baseline(baseline, probe) for _ in range(n_envs)]
     probe.close()
+    return agents
+
+
+def _demonstrations(
+    venv: Any, agents: list[Any], steps: int, gamma: float, actor: Any = None
+) -> dict[str, Any]:
+    """``steps`` env steps (summed over envs) labelled with the baselines' actions.
+
+    The envs are driven by the baselines themselves, or by ``actor`` (the policy being fitted:
+    deterministic actions on the normalised observations) for DAgger's rounds.
+    """
+    n_envs = venv.num_envs
     obs = venv.reset()
     raw = venv.get_original_obs()
     observations: dict[str, list[np.ndarray]] = {key: [] for key in obs}
     actions, rewards, dones = [], [], []
+    successes = 0
     for _ in range(max(1, steps // n_envs)):
         act = np.stack(
             [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
@@ -56,10 +73,14 @@ def _demonstrations(
         for key, value in obs.items():
             observations[key].append(np.asarray(value, dtype=np.float32).copy())
         actions.append(act.astype(np.float32))
-        obs, reward, done, _ = venv.step(act)
+        drive = act if actor is None else actor.predict(obs, deterministic=True)[0]
+        obs, reward, done, infos = venv.step(np.asarray(drive, dtype=np.float32))
         raw = venv.get_original_obs()
         rewards.append(np.asarray(reward, dtype=np.float64))
         dones.append(np.asarray(done, dtype=bool))
+        successes += sum(
+            bool(info.get("is_success")) for info, d in zip(infos, done, strict=True) if d
+        )
     # Discounted returns per env stream, cut at episode ends (the last, unfinished stretch is
     # bootstrapped with zero: the value fit only needs to be roughly right before PPO).
     reward_arr, done_arr = np.stack(rewards), np.stack(dones)
@@ -74,35 +95,30 @@ def _demonstrations(
         "actions": np.concatenate(actions),
         "returns": returns.reshape(-1).astype(np.float32),
         "episodes": int(done_arr.sum()),
+        "successes": successes,
     }
 
 
-def warm_start(
-    model: Any,
-    venv: Any,
-    baseline: str,
-    steps: int,
-    epochs: int,
-    batch_size: int,
-    gamma: float,
-    env_id: str,
-    env_kwargs: Mapping[str, Any],
-    value_epochs: int = 20,
-) -> dict[str, float]:
-    """Collect ``steps`` demonstration steps from ``baseline`` and fit ``model.policy`` to them.
+def _aggregate(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
+    """DAgger's data set: both sets of labelled states."""
+    return {
+        "obs": {k: np.concatenate([a["obs"][k], b["obs"][k]]) for k in a["obs"]},
+        "actions": np.concatenate([a["actions"], b["actions"]]),
+        "returns": np.concatenate([a["returns"], b["returns"]]),
+        "episodes": a["episodes"] + b["episodes"],
+        "successes": a["successes"] + b["successes"],
+    }
 
-    ``env_id`` and ``env_kwargs`` are the training envs' (the baselines are built on one).
 
-    Returns:
-        Figures for the run directory: demonstration steps and episodes, and the final action
-        and value losses.
-    """
-    demos = _demonstrations(venv, baseline, steps, gamma, env_id, env_kwargs)
+def _fit_policy(
+    model: Any, demos: dict[str, Any], epochs: int, batch_size: int, rng: np.random.Generator
+) -> tuple[float, float]:
+    """Fit the policy's mean action to the labels and its value to the returns (MSE, jointly);
+    return the last minibatch's action and value losses."""
     policy = model.policy
     policy.set_training_mode(True)
     optimizer = policy.optimizer
     n = len(demos["actions"])
-    rng = np.random.default_rng(int(model.seed or 0))
     action_loss = value_loss = float("nan")
     for _ in range(epochs):
         order = rng.permutation(n)
@@ -122,13 +138,20 @@ def warm_start(
             th.nn.utils.clip_grad_norm_(policy.parameters(), model.max_grad_norm)
             optimizer.step()
             action_loss, value_loss = float(loss_a.detach()), float(loss_v.detach())
-    # Then the value head alone: PPO's first advantages come from it, and a poor fit makes
-    # them noise that walks the imitated policy away (measured: deterministic success fell
-    # from the baseline's level to 17 % within 40k steps when the value was fitted jointly
-    # only).
+    return action_loss, value_loss
+
+
+def _fit_value(
+    model: Any, demos: dict[str, Any], epochs: int, batch_size: int, rng: np.random.Generator
+) -> float:
+    """Fit the value head alone to the returns; return the last minibatch's loss."""
+    policy = model.policy
+    policy.set_training_mode(True)
     value_params = [p for name, p in policy.named_parameters() if "value" in name]
     value_optimizer = th.optim.Adam(value_params, lr=1e-3)
-    for _ in range(value_epochs):
+    n = len(demos["actions"])
+    value_loss = float("nan")
+    for _ in range(epochs):
         order = rng.permutation(n)
         for start in range(0, n, batch_size):
             idx = order[start : start + batch_size]
@@ -144,9 +167,66 @@ def warm_start(
             loss_v.backward()
             value_optimizer.step()
             value_loss = float(loss_v.detach())
+    return value_loss
+
+
+def warm_start(
+    model: Any,
+    venv: Any,
+    baseline: str,
+    steps: int,
+    epochs: int,
+    batch_size: int,
+    gamma: float,
+    env_id: str,
+    env_kwargs: Mapping[str, Any],
+    value_epochs: int = 20,
+    dagger_rounds: int = 0,
+    dagger_steps: int = 0,
+) -> dict[str, Any]:
+    """Collect ``steps`` demonstration steps from ``baseline``, fit ``model.policy`` to them,
+    then run ``dagger_rounds`` DAgger rounds of ``dagger_steps`` steps each.
+
+    ``env_id`` and ``env_kwargs`` are the training envs' (the baselines are built on one).
+
+    Returns:
+        Figures for the run directory: labelled steps and episodes, the final action and value
+        losses, and per DAgger round the policy's own episodes and successes.
+
+    Raises:
+        ConfigError: DAgger rounds without steps, or a negative count.
+    """
+    if dagger_rounds < 0 or dagger_steps < 0 or (dagger_rounds > 0 and dagger_steps < 1):
+        raise ConfigError(
+            f"DAgger needs a non-negative number of rounds and, with rounds, a positive number "
+            f"of steps; got {dagger_rounds} rounds of {dagger_steps} steps"
+        )
+    agents = _make_baselines(venv, baseline, env_id, env_kwargs)
+    demos = _demonstrations(venv, agents, steps, gamma)
+    rng = np.random.default_rng(int(model.seed or 0))
+    action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng)
+    rounds = []
+    for _ in range(dagger_rounds):
+        visited = _demonstrations(venv, agents, dagger_steps, gamma, actor=model.policy)
+        rounds.append(
+            {
+                "steps": len(visited["actions"]),
+                "episodes": visited["episodes"],
+                "successes": visited["successes"],
+            }
+        )
+        demos = _aggregate(demos, visited)
+        action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng)
+    # Then the value head alone: PPO's first advantages come from it, and a poor fit makes
+    # them noise that walks the imitated policy away (measured: deterministic success fell
+    # from the baseline's level to 17 % within 40k steps when the value was fitted jointly
+    # only).
+    if value_epochs > 0:
+        value_loss = _fit_value(model, demos, value_epochs, batch_size, rng)
     return {
-        "steps": float(n),
+        "steps": float(len(demos["actions"])),
         "episodes": float(demos["episodes"]),
         "action_mse": action_loss,
         "value_mse": value_loss,
+        "dagger_rounds": rounds,
     }

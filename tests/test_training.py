@@ -38,6 +38,8 @@ SMALL = [
     "checkpoint_freq=1000",
     "warm_start_steps=200",
     "warm_start_epochs=1",
+    "warm_start_dagger_rounds=1",
+    "warm_start_dagger_steps=100",
 ]
 
 
@@ -66,7 +68,8 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
         *[arg for item in SMALL for arg in ("--set", item)],
     ]
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
-    done = subprocess.run(command, capture_output=True, text=True, timeout=300, env=env)
+    # The timeout guards against a hung run only (a loaded 2-core machine took over 300 s).
+    done = subprocess.run(command, capture_output=True, text=True, timeout=900, env=env)
     assert done.returncode == 0, done.stderr[-3000:]
     assert f"trained {TIMESTEPS} steps" in done.stdout
     return out
@@ -105,11 +108,15 @@ def test_training_run_writes_complete_run_directory(run_dir: Path) -> None:
             "checkpoint_freq": 1000,
             "warm_start_steps": 200,
             "warm_start_epochs": 1,
+            "warm_start_dagger_rounds": 1,
+            "warm_start_dagger_steps": 100,
         },
     )
     # The warm start ran first and left its figures.
     warm = json.loads((run_dir / "warm_start.json").read_text())
-    assert warm["baseline"] == "close_at_goal" and warm["steps"] == 200
+    # 200 demonstration steps, then one DAgger round of 100.
+    assert warm["baseline"] == "close_at_goal" and warm["steps"] == 200 + 100
+    assert [r["steps"] for r in warm["dagger_rounds"]] == [100]
     assert np.isfinite(warm["action_mse"]) and np.isfinite(warm["value_mse"])
     args = json.loads((run_dir / "args.json").read_text())
     assert (args["timesteps"], args["seed"], args["n_envs"], args["vec_env"]) == (

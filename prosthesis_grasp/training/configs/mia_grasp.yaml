@@ -65,3 +65,10 @@ prosthesis_grasp/MiaGrasp-v0:
   warm_start_baseline: close_at_goal
   warm_start_steps: 24000
   warm_start_epochs: 10
+  # Then DAgger (training/warmstart.py): the imitation drives the envs and close_at_goal labels
+  # its states, twice, refitting on all labels. Measured in runs/ppo_v7 on the training envs'
+  # own episodes: the demonstrator 75.5 % of 396, behaviour cloning alone 72.7 % of 194, after
+  # one DAgger refit 82.9 % of 199. Cost: the fits, on one thread, took 65 of the warm start's
+  # 80 minutes.
+  warm_start_dagger_rounds: 2
+  warm_start_dagger_steps: 12000

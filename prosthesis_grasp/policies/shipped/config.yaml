@@ -5,6 +5,9 @@ prosthesis_grasp/MiaGrasp-v0:
     n_points: 256
     n_imagined: 64
     control_hz: 20.0
+  env_variants:
+  - obs_noise: 0.03
+  - emg: simulated
   n_envs: 2
   vec_env: subproc
   normalize: true
@@ -44,3 +47,5 @@ prosthesis_grasp/MiaGrasp-v0:
   warm_start_baseline: close_at_goal
   warm_start_steps: 24000
   warm_start_epochs: 10
+  warm_start_dagger_rounds: 2
+  warm_start_dagger_steps: 12000

@@ -152,10 +152,12 @@ class TrainConfig:
             raise ConfigError(f"env_kwargs must be a mapping; got {self.env_kwargs!r}")
         object.__setattr__(self, "env_kwargs", dict(self.env_kwargs))
         variants = self.env_variants
-        if isinstance(variants, Mapping | str | bytes) or not isinstance(variants, Sequence):
+        if (
+            isinstance(variants, Mapping | str | bytes)
+            or not isinstance(variants, Sequence)
+            or not all(isinstance(v, Mapping) for v in variants)
+        ):
             raise ConfigError(f"env_variants must be a list of mappings; got {variants!r}")
-        if not all(isinstance(v, Mapping) for v in variants):
-            raise ConfigError(f"env_variants must be a list of mappings; got {list(variants)!r}")
         object.__setattr__(self, "env_variants", tuple(dict(v) for v in variants))
         _positive_int("n_envs", self.n_envs)
         check_choice("vec_env kind", self.vec_env, VEC_ENVS)
@@ -243,8 +245,6 @@ class TrainConfig:
                 value = list(value)
             elif isinstance(value, Mapping):
                 value = dict(value)
-            if f.name == "env_variants":
-                value = [dict(v) for v in value]
             out[f.name] = value
         return out
 

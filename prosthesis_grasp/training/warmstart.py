@@ -19,11 +19,12 @@ labels on the policy's states are what they would do there.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from typing import Any
 
 import numpy as np
 import torch as th
+from numpy.typing import NDArray
 
 from prosthesis_grasp.errors import ConfigError
 
@@ -106,8 +107,20 @@ def _aggregate(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
         "actions": np.concatenate([a["actions"], b["actions"]]),
         "returns": np.concatenate([a["returns"], b["returns"]]),
         "episodes": a["episodes"] + b["episodes"],
-        "successes": a["successes"] + b["successes"],
     }
+
+
+def _minibatches(
+    demos: dict[str, Any], epochs: int, batch_size: int, rng: np.random.Generator
+) -> Iterator[tuple[dict[str, th.Tensor], NDArray[np.int64]]]:
+    """Shuffled minibatches of the labelled states, ``epochs`` passes: the observation
+    tensors and the indices (to take the labels and returns)."""
+    n = len(demos["actions"])
+    for _ in range(epochs):
+        order = rng.permutation(n)
+        for start in range(0, n, batch_size):
+            idx = order[start : start + batch_size]
+            yield {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}, idx
 
 
 def _fit_policy(
@@ -118,26 +131,21 @@ def _fit_policy(
     policy = model.policy
     policy.set_training_mode(True)
     optimizer = policy.optimizer
-    n = len(demos["actions"])
     action_loss = value_loss = float("nan")
-    for _ in range(epochs):
-        order = rng.permutation(n)
-        for start in range(0, n, batch_size):
-            idx = order[start : start + batch_size]
-            obs = {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}
-            target = th.as_tensor(demos["actions"][idx])
-            returns = th.as_tensor(demos["returns"][idx])
-            distribution = policy.get_distribution(obs)
-            mean = distribution.distribution.mean
-            values = policy.predict_values(obs).flatten()
-            loss_a = th.mean((mean - target) ** 2)
-            loss_v = th.mean((values - returns) ** 2)
-            loss = loss_a + 0.5 * loss_v
-            optimizer.zero_grad()
-            loss.backward()
-            th.nn.utils.clip_grad_norm_(policy.parameters(), model.max_grad_norm)
-            optimizer.step()
-            action_loss, value_loss = float(loss_a.detach()), float(loss_v.detach())
+    for obs, idx in _minibatches(demos, epochs, batch_size, rng):
+        target = th.as_tensor(demos["actions"][idx])
+        returns = th.as_tensor(demos["returns"][idx])
+        distribution = policy.get_distribution(obs)
+        mean = distribution.distribution.mean
+        values = policy.predict_values(obs).flatten()
+        loss_a = th.mean((mean - target) ** 2)
+        loss_v = th.mean((values - returns) ** 2)
+        loss = loss_a + 0.5 * loss_v
+        optimizer.zero_grad()
+        loss.backward()
+        th.nn.utils.clip_grad_norm_(policy.parameters(), model.max_grad_norm)
+        optimizer.step()
+        action_loss, value_loss = float(loss_a.detach()), float(loss_v.detach())
     return action_loss, value_loss
 
 
@@ -149,24 +157,19 @@ def _fit_value(
     policy.set_training_mode(True)
     value_params = [p for name, p in policy.named_parameters() if "value" in name]
     value_optimizer = th.optim.Adam(value_params, lr=1e-3)
-    n = len(demos["actions"])
     value_loss = float("nan")
-    for _ in range(epochs):
-        order = rng.permutation(n)
-        for start in range(0, n, batch_size):
-            idx = order[start : start + batch_size]
-            obs = {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}
-            with th.no_grad():
-                features = policy.extract_features(obs)
-                if isinstance(features, tuple):  # separate actor and critic extractors
-                    features = features[1]
-            latent = policy.mlp_extractor.forward_critic(features)
-            values = policy.value_net(latent).flatten()
-            loss_v = th.mean((values - th.as_tensor(demos["returns"][idx])) ** 2)
-            value_optimizer.zero_grad()
-            loss_v.backward()
-            value_optimizer.step()
-            value_loss = float(loss_v.detach())
+    for obs, idx in _minibatches(demos, epochs, batch_size, rng):
+        with th.no_grad():
+            features = policy.extract_features(obs)
+            if isinstance(features, tuple):  # separate actor and critic extractors
+                features = features[1]
+        latent = policy.mlp_extractor.forward_critic(features)
+        values = policy.value_net(latent).flatten()
+        loss_v = th.mean((values - th.as_tensor(demos["returns"][idx])) ** 2)
+        value_optimizer.zero_grad()
+        loss_v.backward()
+        value_optimizer.step()
+        value_loss = float(loss_v.detach())
     return value_loss
 
 

@@ -158,7 +158,7 @@ def test_reference_urdf_import_resolves_packages_and_mimics() -> None:
     extent = np.ptp(np.vstack([v for v, _ in palm_meshes]), axis=0)
     # The palm visuals (dorsum, palm, wrist) span a hand-sized box, not millimetre or km units.
     assert np.all(extent > 0.02) and np.all(extent < 0.3), extent
-    # Link masses sum to about 0.444 kg (MIA_HAND.md).
+    # Link masses sum to about 0.444 kg (docs/MIA_HAND.md).
     assert spec.total_mass == pytest.approx(0.444, abs=0.001)
 
 
@@ -217,7 +217,7 @@ def test_total_mass_within_5_percent_of_480_g() -> None:
 @pytest.mark.parametrize("preset", [p for p in mia_right().presets if p != "open"])
 def test_closing_time_within_20_percent_of_motor_speed_figures(preset: str) -> None:
     measured, predicted = closing_time(mia_right(), preset)
-    # Datasheet-derived speeds: MRL 4.6 rad/s and thumb 2.3 rad/s (MIA_HAND.md).
+    # Datasheet-derived speeds: MRL 4.6 rad/s and thumb 2.3 rad/s (docs/MIA_HAND.md).
     assert pytest.approx(4.6, abs=0.01) == MRL_MAX_SPEED
     assert pytest.approx(2.3, abs=0.01) == THUMB_MAX_SPEED
     assert measured == pytest.approx(predicted, rel=0.2)
@@ -327,7 +327,7 @@ def test_motor_model_speed_limit_and_units_round_trip() -> None:
     units = motors.to_motor_units([1.0, 1.0, -1.0])
     motors.set_position_targets(units, units="motor")
     np.testing.assert_allclose(motors.targets, [1.0, 1.0, -1.0])
-    # 255 units give the published full ranges (MIA_HAND.md): MRL 1.396 rad, thumb 1.1345 rad.
+    # 255 units give the published full ranges (docs/MIA_HAND.md): MRL 1.396 rad, thumb 1.1345 rad.
     motors.set_position_targets([255.0, 255.0, 0.0], units="motor")
     np.testing.assert_allclose(motors.targets[:2], [1.1345, 1.396], atol=2e-3)
 

@@ -153,7 +153,7 @@ def test_rad_units_round_trip(fraction):
 
 def test_transmissions_match_the_published_figures():
     full = units_to_rad([255, 255, 0])
-    # MIA_HAND.md: MRL 1.396 rad and thumb 1.1345 rad at 255.
+    # docs/MIA_HAND.md: MRL 1.396 rad and thumb 1.1345 rad at 255.
     assert full[0] == pytest.approx(1.1345, abs=1e-3) and full[1] == pytest.approx(1.396, abs=1e-3)
     w = speed_units_to_rad_s([90, 90, 90], [100, 100, 100])
     assert w[0] == pytest.approx(2.3, abs=0.01) and w[1] == pytest.approx(4.6, abs=0.01)

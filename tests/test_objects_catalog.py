@@ -9,6 +9,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+import trimesh
 import yaml
 from dm_control import mjcf
 
@@ -39,12 +40,36 @@ def test_shipped_catalog_covers_every_category_and_is_small() -> None:
 def test_shipped_catalog_is_what_the_generator_makes(tmp_path: Path) -> None:
     regenerated = generate_catalog(tmp_path / "cat", seed=0, per_category=4)
     assert regenerated.names == CATALOG.names
+    # Computed floats differ between CPUs in their last digits (another machine's libm and
+    # vector paths round differently): compare them with a tolerance, never with ==.
     for spec in CATALOG:
         other = regenerated.get(spec.name)
-        assert other.mass == spec.mass and other.inertia == spec.inertia
-        assert other.metadata == spec.metadata
-        assert other.visual_mesh.read_bytes() == spec.visual_mesh.read_bytes()
+        assert other.mass == pytest.approx(spec.mass, rel=1e-9)
+        # Off-diagonal products of inertia of symmetric objects are round-off (~1e-12 kg m^2);
+        # the tolerance is relative to the largest moment.
+        scale = max(abs(v) for v in spec.inertia[:3])
+        np.testing.assert_allclose(other.inertia, spec.inertia, rtol=0, atol=1e-7 * scale)
+        ours, theirs = other.metadata.to_dict(), spec.metadata.to_dict()
+        assert ours.keys() == theirs.keys()
+        for key, value in theirs.items():
+            np.testing.assert_allclose(ours[key], value, rtol=1e-9, atol=1e-12)
+        _assert_same_surface(other.visual_mesh, spec.visual_mesh)
     assert regenerated.splits == CATALOG.splits
+
+
+def _assert_same_surface(path: Path, expected: Path) -> None:
+    """The two OBJ files describe one surface to within 10 um.
+
+    Not vertex for vertex: the mugs' handle union (manifold3d) triangulates differently on
+    another CPU (308 against 310 vertices, same surface). The OBJ stores 6 decimals (1 um).
+    """
+    ours = trimesh.load(path, force="mesh")
+    theirs = trimesh.load(expected, force="mesh")
+    assert ours.volume == pytest.approx(theirs.volume, rel=1e-5)
+    np.testing.assert_allclose(ours.bounds, theirs.bounds, rtol=0, atol=2e-6)
+    for a, b in ((ours, theirs), (theirs, ours)):
+        _, distance, _ = trimesh.proximity.closest_point(b, a.vertices)
+        assert float(np.max(distance)) < 1e-5, (path.parent.name, float(np.max(distance)))
 
 
 def test_catalog_round_trip_keeps_every_field(tmp_path: Path) -> None:

@@ -34,7 +34,7 @@ def run_episode(
     The environment is stood in for by :data:`DEMO_TIMELINE`; in ``autonomous`` mode the
     "policy" closes when the hand is near the goal. The grasp is reported closed
     ``close_time_s`` (s) after closing became allowed near the goal (Mia full closure about
-    0.3-0.5 s, MIA_HAND.md).
+    0.3-0.5 s, docs/MIA_HAND.md).
 
     Args:
         mode: ``"confirm"`` or ``"autonomous"``.

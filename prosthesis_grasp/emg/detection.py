@@ -110,7 +110,7 @@ class DetectorConfig:
         exceed_probability: first-threshold false-alarm probability per sample at rest.
             Assumption: 0.01.
         window_s: observation window ``m`` (s). Assumption: 0.01 s (20 samples at 2 kHz), short
-            so that the latency stays well under Farrell and Weir's ~100 ms (MIA_HAND.md).
+            so that the latency stays well under Farrell and Weir's ~100 ms (docs/MIA_HAND.md).
         on_fraction: ``r0 / m`` for an onset. Assumption: 0.5.
         off_fraction: count fraction below which an offset may start. Assumption: 0.2.
         min_off_s: time (s) below ``off_fraction`` before the channel turns off. Assumption:
@@ -236,7 +236,7 @@ class CommandConfig:
         fs_hz: sampling rate (Hz).
         level_on: envelope gate (fraction of MVC). Assumption: 0.05.
         min_on_s: minimum pattern duration (s). Assumption: 0.04 s; with the onset latency it
-            keeps the command latency under Farrell and Weir's ~100 ms (MIA_HAND.md).
+            keeps the command latency under Farrell and Weir's ~100 ms (docs/MIA_HAND.md).
         min_rest_s: rest (s) required between commands. Assumption: 0.1 s.
     """
 

@@ -23,7 +23,7 @@ class ProcessingConfig:
 
     Attributes:
         fs_hz: sampling rate (Hz) of the input.
-        band_hz: band-pass edges (Hz); 20-450 Hz is the surface EMG band (MIA_HAND.md, Timing).
+        band_hz: band-pass edges (Hz); 20-450 Hz is the surface EMG band (docs/MIA_HAND.md, Timing).
         band_order: Butterworth order of each of the high- and low-pass halves (so the
             band-pass has ``2 * band_order`` poles).
         notch_hz: mains frequency (Hz) to notch out (50 or 60), or ``None`` for no notch.

@@ -59,7 +59,7 @@ class SignalConfig:
     """Parameters of the synthetic surface EMG; figures marked "assumption" are choices.
 
     Attributes:
-        fs_hz: sampling rate (Hz). Surface EMG is sampled at 1-2 kHz (MIA_HAND.md, Timing);
+        fs_hz: sampling rate (Hz). Surface EMG is sampled at 1-2 kHz (docs/MIA_HAND.md, Timing);
             2 kHz is Ninapro DB2's Delsys Trigno rate (Atzori et al. 2014, Sci. Data 1:140053).
         mvc_rms_v: EMG RMS (V) at maximum voluntary contraction, per channel (flexor,
             extensor). Assumption: 0.5 and 0.4 mV, inside the 0-1.5 mV RMS range of surface EMG

@@ -71,7 +71,7 @@ class TriggerStateMachine:
     Args:
         mode: ``"confirm"`` or ``"autonomous"``.
         release_time_s: time (s) the hand takes to open before ``RELEASING`` returns to
-            ``IDLE``. Default 0.5 s: a full Mia thumb stroke takes about 0.5 s (MIA_HAND.md,
+            ``IDLE``. Default 0.5 s: a full Mia thumb stroke takes about 0.5 s (docs/MIA_HAND.md,
             Prensilia driver transmissions).
     """
 

@@ -46,7 +46,7 @@ from prosthesis_grasp.hardware.transport import Transport
 
 __all__ = ["DriverConfig", "DriverStats", "MiaSerialDriver"]
 
-#: Keep-alive period, s (MIA_HAND.md; cpp_driver.cpp checkConnection sleeps 500 ms).
+#: Keep-alive period, s (docs/MIA_HAND.md; cpp_driver.cpp checkConnection sleeps 500 ms).
 KEEPALIVE_PERIOD_S = 0.5
 
 

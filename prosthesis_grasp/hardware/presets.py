@@ -1,6 +1,6 @@
 """Preset grasp poses in firmware motor units, read from the hand spec (the single source).
 
-The Mia firmware runs five preset grasps (``@C``, ``@L``, ``@P``, ``@S``, ``@T``; MIA_HAND.md);
+The Mia firmware runs five preset grasps (``@C``, ``@L``, ``@P``, ``@S``, ``@T``; docs/MIA_HAND.md);
 Prensilia does not publish their motor references. The project's closed poses live in the
 hand spec (``prosthesis_grasp.hands.get_hand("mia_right").presets``, motor angles in rad); this
 module converts them once through the published transmissions
@@ -24,7 +24,7 @@ from prosthesis_grasp.hardware.transmission import MOTOR_NAMES, rad_to_units
 
 __all__ = ["GRASP_ACTIONS", "open_pose_units", "preset_targets", "preset_units"]
 
-#: Actions of a preset grasp command (MIA_HAND.md: close, open, partial with a percentage).
+#: Actions of a preset grasp command (docs/MIA_HAND.md: close, open, partial with a percentage).
 GRASP_ACTIONS: tuple[str, ...] = ("close", "open", "partial")
 
 

@@ -50,7 +50,7 @@ __all__ = [
 COMMAND_TERMINATOR = b"*\r"
 #: Byte that ends a reply line (serial_port.cpp parseStream: ReadLine up to '\n').
 REPLY_TERMINATOR = b"\n"
-#: Preset grasp letters (MIA_HAND.md: C, L, P, S, T).
+#: Preset grasp letters (docs/MIA_HAND.md: C, L, P, S, T).
 GRASP_CODES: dict[str, str] = {
     "cylindrical": "C",
     "lateral": "L",
@@ -58,14 +58,14 @@ GRASP_CODES: dict[str, str] = {
     "spherical": "S",
     "tridigital": "T",
 }
-#: Stream switch letters (MIA_HAND.md: @ADP, @ADS, @ADA, @ADC).
+#: Stream switch letters (docs/MIA_HAND.md: @ADP, @ADS, @ADA, @ADC).
 STREAM_CODES: dict[str, str] = {"positions": "P", "speeds": "S", "analog": "A", "currents": "C"}
 _GRASP_ACTIONS: dict[str, str] = {"close": "A", "open": "a", "partial": "M"}
 _COMMAND_LENGTH = 16
 _KEEP_ALIVE_BODY = "@?AreYouPlugged?"
 _ID_TO_MOTOR = {str(v): k for k, v in MOTOR_IDS.items()}
-# Reply value ranges: positions as commanded (MIA_HAND.md), speeds two digits as read by
-# serial_port.cpp, currents 0-1024 in magnitude (MIA_HAND.md), strain gauges four digits.
+# Reply value ranges: positions as commanded (docs/MIA_HAND.md), speeds two digits as read by
+# serial_port.cpp, currents 0-1024 in magnitude (docs/MIA_HAND.md), strain gauges four digits.
 _POSITION_MAX = 255
 _SPEED_MAX = 99
 _CURRENT_MAX = 1024

@@ -135,7 +135,7 @@ class PlantConfig:
     Attributes:
         time_constant_s: first-order lag of each motor's speed behind its reference, s. The
             simulator's own value; 20 ms keeps full closures within 10 % of the speed-limited
-            times (0.3 s MRL, 0.5 s thumb at speed 90, MIA_HAND.md).
+            times (0.3 s MRL, 0.5 s thumb at speed 90, docs/MIA_HAND.md).
         position_gain: position loop gain, 1/s (speed reference = gain * position error,
             saturated at the commanded speed).
         contact_units: for each motor, the |position| (motor units) at which the finger meets

@@ -6,7 +6,7 @@ and a signed [-255, 255] for the index motor; speeds in [-90, 90]. Arrays here a
 ``j_thumb_fle``, ``j_mrl_fle`` and ``j_index_fle`` (rad); joint speeds in rad/s.
 
 Sources (cited per constant): Prensilia ``mia_hand_ros_pkgs`` (BSD),
-``mia_hand_ros_control/src/mia_{mrl,thfle,index}_transmission.cpp``, and ``MIA_HAND.md``.
+``mia_hand_ros_control/src/mia_{mrl,thfle,index}_transmission.cpp``, and ``docs/MIA_HAND.md``.
 """
 
 from __future__ import annotations
@@ -31,18 +31,18 @@ __all__ = [
     "units_to_rad",
 ]
 
-#: Motor names in array order; the firmware's motor ids are 1, 2, 3 in this order (MIA_HAND.md).
+#: Motor names in array order; the firmware's motor ids are 1, 2, 3 in this order (docs/MIA_HAND.md).
 MOTOR_NAMES: tuple[str, str, str] = ("thumb", "mrl", "index")
-#: Serial protocol motor id of each motor (MIA_HAND.md: 1 thumb, 2 MRL, 3 index).
+#: Serial protocol motor id of each motor (docs/MIA_HAND.md: 1 thumb, 2 MRL, 3 index).
 MOTOR_IDS: dict[str, int] = {"thumb": 1, "mrl": 2, "index": 3}
 
 #: Position command range per motor, motor units, rows (thumb, mrl, index) x (low, high)
-#: (MIA_HAND.md: [-255, 255] for the index, [0, 255] for the others).
+#: (docs/MIA_HAND.md: [-255, 255] for the index, [0, 255] for the others).
 POSITION_LIMITS_UNITS: NDArray[np.float64] = np.array([[0.0, 255.0], [0.0, 255.0], [-255.0, 255.0]])
-#: Largest speed command magnitude, motor speed units (MIA_HAND.md: |v| <= 90).
+#: Largest speed command magnitude, motor speed units (docs/MIA_HAND.md: |v| <= 90).
 MAX_SPEED_UNITS = 90
 #: Joint ranges, rad: j_thumb_fle 0..1.1345, j_mrl_fle 0..1.39626, j_index_fle -1.4..1.4
-#: (reference URDF, MIA_HAND.md table).
+#: (reference URDF, docs/MIA_HAND.md table).
 JOINT_LIMITS_RAD: NDArray[np.float64] = np.array([[0.0, 1.1345], [0.0, 1.39626], [-1.4, 1.4]])
 
 # Motor shaft speed per speed unit, rad/s (mia_*_transmission.cpp: omega_m = 65.4167 * spe).
@@ -58,7 +58,7 @@ _INDEX_MU_OFFSET = 580.8284
 
 #: Position units per second per speed unit, (thumb, mrl, index): 65.4167 / motor rad per unit.
 #: At speed 90: thumb 517, MRL 840, index 679 units/s, i.e. a 255-unit closure in about 0.5 s,
-#: 0.3 s and 0.38 s (MIA_HAND.md: "roughly 0.3 s and 0.5 s").
+#: 0.3 s and 0.38 s (docs/MIA_HAND.md: "roughly 0.3 s and 0.5 s").
 UNITS_PER_S_PER_SPEED: NDArray[np.float64] = _MOTOR_RAD_S_PER_SPEED / _MOTOR_RAD_PER_UNIT
 
 # Index transmission: the distal angle delta = f(alpha) of the pulley angle alpha = mu / 1280 is

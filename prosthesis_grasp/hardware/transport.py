@@ -16,7 +16,7 @@ from prosthesis_grasp.errors import HardwareError
 
 __all__ = ["FdTransport", "SerialTransport", "Transport", "open_pty_pair"]
 
-#: The Mia hand's serial baud rate (MIA_HAND.md; serial_port.cpp: BAUD_115200).
+#: The Mia hand's serial baud rate (docs/MIA_HAND.md; serial_port.cpp: BAUD_115200).
 MIA_BAUD_RATE = 115200
 
 

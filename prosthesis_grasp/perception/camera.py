@@ -42,7 +42,7 @@ IMAGE_FROM_MUJOCO_CAMERA.flags.writeable = False
 #: to sensor size, so this nominal 3 um (of the order of depth-sensor pixels) changes nothing seen.
 NOMINAL_PIXEL_PITCH = 3e-6
 
-#: Render resolution (px) given to the policy by default: DexPoint rendered 64 x 64 (MIA_HAND.md,
+#: Render resolution (px) given to the policy by default: DexPoint rendered 64 x 64 (docs/MIA_HAND.md,
 #: anchor results); 64 x 48 keeps about that pixel count.
 DEFAULT_RENDER_SIZE = (64, 48)
 
@@ -116,7 +116,7 @@ class CameraSpec:
 
 
 def _preset_table() -> dict[str, CameraSpec]:
-    # Figures from MIA_HAND.md, "Wrist depth cameras" (seed 004, Table 4.2). The table's FOV
+    # Figures from docs/MIA_HAND.md, "Wrist depth cameras" (seed 004, Table 4.2). The table's FOV
     # column reads horizontal x vertical: 65 x 40 deg matches the D415's 16:9 depth sensor.
     d415 = CameraSpec(
         name="realsense_d415",

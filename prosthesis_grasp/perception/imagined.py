@@ -180,7 +180,7 @@ class ImaginedHandCloud:
     Args:
         model: the compiled model.
         bodies: names of the bodies whose geoms are sampled (the hand's links).
-        n_points: total number of points (DexPoint used 96; MIA_HAND.md).
+        n_points: total number of points (DexPoint used 96; docs/MIA_HAND.md).
         rng: source of the one-off sampling.
         geom_groups: only geoms in these groups are sampled (2: the visual meshes).
 

@@ -2,7 +2,7 @@
 
 All draws come from the ``numpy.random.Generator`` passed in, so a seed fixes the noise. The
 depth error's standard deviation is the camera's (``CameraSpec.depth_sigma``, from the accuracy
-figures of MIA_HAND.md) times ``depth_noise_scale``.
+figures of docs/MIA_HAND.md) times ``depth_noise_scale``.
 """
 
 from __future__ import annotations

@@ -91,8 +91,8 @@ class PerceptionConfig:
         table_height: world ``z`` (m) of the table top; points at or below it are removed.
             ``None`` keeps them.
         table_margin: points up to this height (m) above the table count as table.
-        n_observed: observed rows of the output (DexPoint used 512; MIA_HAND.md).
-        n_imagined: imagined rows of the output (DexPoint used 96; MIA_HAND.md).
+        n_observed: observed rows of the output (DexPoint used 512; docs/MIA_HAND.md).
+        n_imagined: imagined rows of the output (DexPoint used 96; docs/MIA_HAND.md).
         downsample: ``"random"``, ``"voxel"`` or ``"fps"``.
         voxel_size: voxel edge (m) for ``"voxel"``.
         padding: ``"repeat"`` or ``"zeros"`` when fewer than ``n_observed`` points remain.

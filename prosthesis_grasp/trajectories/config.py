@@ -44,7 +44,7 @@ class TrajectoryConfig:
         dome_radius: range (m) of the distance from the object centre to the start of the palm
             (tool) frame; drawn uniformly. Seed 004 5.1.3 samples a dome "with a given radius";
             0.35-0.55 m is an assumption (a forearm-length reach, and beyond the RealSense
-            D415's 0.45 m minimum depth range for part of the approach, MIA_HAND.md Table 4.2).
+            D415's 0.45 m minimum depth range for part of the approach, docs/MIA_HAND.md Table 4.2).
         min_start_height: minimum height (m) of the start above the table; lower draws are
             resampled (seed 004 5.1.3, "recomputed if the z-value is too low"). 0.10 m is an
             assumption (the hand, 190 mm long, must clear the table).
@@ -96,14 +96,14 @@ class TrajectoryConfig:
             0.2-1.5 m/s (the range of unhurried to fast human reaches). The minimum-jerk peak
             speed is ``1.875 L / T`` for a path of length L (m) and duration T (s).
         dwell_duration: time (s) the hand rests at the goal before the lift (assumption: 0.5 s,
-            about a Mia closure of 0.3-0.5 s, MIA_HAND.md).
+            about a Mia closure of 0.3-0.5 s, docs/MIA_HAND.md).
         lift_height: height (m) of the vertical lift after the goal (assumption: 0.10 m;
             0 disables the lift).
         lift_duration: duration (s) of the lift, minimum jerk (assumption: 1.0 s).
         retreat_distance: horizontal distance (m) the hand moves back towards the start after
             the lift (0 disables; assumption for a default of 0).
         retreat_duration: duration (s) of the retreat, minimum jerk (assumption: 1.0 s).
-        control_rate: rate (Hz) of the stored samples; DESIGN.md: 20-50 Hz control, DexPoint
+        control_rate: rate (Hz) of the stored samples; docs/DESIGN.md: 20-50 Hz control, DexPoint
             (Qin et al. 2022) used 20 Hz.
         max_order: largest Bezier order accepted (numerical safety of the Bernstein basis).
         max_attempts: how many full resamples (start, goal, path) before giving up.

@@ -22,7 +22,7 @@ class CameraView:
         pose: the camera frame in the hand-root frame. Like a MuJoCo camera it looks along its
             local -z, with +y up in the image and +x to the right.
         hfov_deg: full horizontal field of view (deg), e.g. 65 for the RealSense D415
-            (seed 004 Table 4.2, MIA_HAND.md).
+            (seed 004 Table 4.2, docs/MIA_HAND.md).
         vfov_deg: full vertical field of view (deg), e.g. 40 for the D415.
     """
 

@@ -1,6 +1,7 @@
 # Two commands do all set-up on a fresh machine: `make demo` and `make test`.
 # Each creates .venv when missing, installs torch first (CPU build by default; override
-# TORCH_SPEC for a GPU build), then the package with its dev extra, then the system libraries.
+# TORCH_SPEC for a GPU build), then the package with its dev extra at the exact versions of
+# constraints.txt, then the system libraries. `make lock` rewrites constraints.txt from .venv.
 
 SHELL := /bin/bash
 PYTHON ?= python3
@@ -13,16 +14,26 @@ TORCH_SPEC ?= torch==2.13.0
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 STAMP := $(VENV)/.installed
+# Exact versions of every package `make` installs (floors stay in pyproject.toml), so that two
+# fresh machines get the same stack; tests/test_lock.py checks .venv against it.
+LOCK := constraints.txt
 PYTEST_ARGS ?=
 
-.PHONY: demo test lint typecheck bench sysdeps install clean
+.PHONY: demo test lint typecheck bench sysdeps install lock clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PIP) install --quiet --upgrade pip
+	$(PIP) install --quiet --constraint $(LOCK) pip
 	$(PIP) install --quiet "$(TORCH_SPEC)"
-	$(PIP) install --quiet -e ".[dev]"
+	$(PIP) install --quiet --constraint $(LOCK) -e ".[dev]"
 	@touch $(STAMP)
+
+# Rewrite the lock from what .venv holds (after changing a dependency in pyproject.toml).
+lock:
+	@{ echo "# Exact versions installed by make (Python 3.11, Linux x86_64); floors in pyproject.toml."; \
+	  echo "# Regenerate with \`make lock\` after changing a dependency."; \
+	  $(PIP) freeze --all --exclude-editable | sed 's/^torch==\([0-9.]*\)+cpu$$/torch==\1/' \
+	    | LC_ALL=C sort -f; } > $(LOCK)
 
 install: $(STAMP) sysdeps
 
@@ -54,7 +65,7 @@ lint: install
 typecheck: install
 	$(VENV)/bin/mypy prosthesis_grasp
 
-test: install lint
+test: install lint typecheck
 	$(VENV)/bin/pytest -q $(PYTEST_ARGS)
 
 bench: install

@@ -42,8 +42,8 @@ IMAGE_FROM_MUJOCO_CAMERA.flags.writeable = False
 #: to sensor size, so this nominal 3 um (of the order of depth-sensor pixels) changes nothing seen.
 NOMINAL_PIXEL_PITCH = 3e-6
 
-#: Render resolution (px) given to the policy by default: DexPoint rendered 64 x 64 (docs/MIA_HAND.md,
-#: anchor results); 64 x 48 keeps about that pixel count.
+#: Render resolution (px) given to the policy by default: DexPoint rendered 64 x 64
+#: (docs/MIA_HAND.md, anchor results); 64 x 48 keeps about that pixel count.
 DEFAULT_RENDER_SIZE = (64, 48)
 
 

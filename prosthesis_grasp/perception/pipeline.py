@@ -137,13 +137,13 @@ class PerceptionConfig:
         object.__setattr__(self, "imagined_groups", tuple(int(g) for g in self.imagined_groups))
         if self.workspace_radius is not None:
             check_positive("workspace radius", self.workspace_radius, unit="m")
-        if (self.workspace_low is None) != (self.workspace_high is None):
+        low, high = self.workspace_low, self.workspace_high
+        if low is not None and high is not None:
+            crop_box(np.zeros((0, 3)), low, high)
+        elif low is not None or high is not None:
             raise ConfigError(
-                "workspace box needs both corners or neither; got "
-                f"low={self.workspace_low!r}, high={self.workspace_high!r}"
+                f"workspace box needs both corners or neither; got low={low!r}, high={high!r}"
             )
-        if self.workspace_low is not None:
-            crop_box(np.zeros((0, 3)), self.workspace_low, self.workspace_high)
         if self.table_height is not None:
             check_range("table height", self.table_height, -100.0, 100.0, unit="m")
         check_range("table margin", self.table_margin, 0.0, 0.1, unit="m")
@@ -253,7 +253,7 @@ class PerceptionPipeline:
         self._observed = np.zeros((cfg.n_observed, 3))
         self._obs_shape = cfg.obs_shape
         self._box: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
-        if cfg.workspace_low is not None:
+        if cfg.workspace_low is not None and cfg.workspace_high is not None:
             self._box = (
                 as_array("crop box low corner", cfg.workspace_low, (3,)),
                 as_array("crop box high corner", cfg.workspace_high, (3,)),

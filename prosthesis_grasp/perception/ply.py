@@ -42,7 +42,9 @@ def write_ply(
     out = Path(path)
     if out.suffix.lower() != ".ply":
         raise ConfigError(f"point cloud file must end in .ply; got {str(out)!r}")
-    if not o3d.io.write_point_cloud(str(out), cloud, write_ascii=not binary):
+    # open3d's stubs name only os.PathLike, while its binding also takes str (and open3d 0.18,
+    # the lowest version supported, takes only str).
+    if not o3d.io.write_point_cloud(str(out), cloud, write_ascii=not binary):  # type: ignore[arg-type]
         raise DataFormatError(f"open3d could not write the point cloud file {str(out)!r}")
     return out
 
@@ -60,7 +62,8 @@ def read_ply(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64]
         raise DataFormatError(f"point cloud file {str(src)!r} does not exist")
     if src.suffix.lower() != ".ply":
         raise DataFormatError(f"point cloud file must end in .ply; got {str(src)!r}")
-    cloud = o3d.io.read_point_cloud(str(src), format="ply")
+    # str, as in write_ply: open3d 0.18 takes no os.PathLike, and newer stubs name only that.
+    cloud = o3d.io.read_point_cloud(str(src), format="ply")  # type: ignore[arg-type]
     points = np.asarray(cloud.points, dtype=np.float64)
     if points.shape[0] == 0:
         raise DataFormatError(f"point cloud file {str(src)!r} holds no points (or is not a PLY)")

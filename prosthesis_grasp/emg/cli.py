@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from prosthesis_grasp.errors import ConfigError
+
 __all__ = ["register"]
 
 
@@ -15,6 +17,19 @@ def _parse_span(text: str) -> tuple[float, float]:
     if not 0.0 <= a < b:
         raise argparse.ArgumentTypeError(f"expected 0 <= START < END (s); got {text!r}")
     return (a, b)
+
+
+def _column_index(option: str, text: str | None, default: int) -> int:
+    """A .mat column given on the command line: a 0-based index of the ``emg`` field."""
+    if text is None:
+        return default
+    try:
+        return int(text)
+    except ValueError:
+        raise ConfigError(
+            f"{option} of a .mat file must be a 0-based column index of its 'emg' field (an "
+            f"integer, default {default}); got {text!r}"
+        ) from None
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -63,35 +78,36 @@ def _replay(args: argparse.Namespace) -> int:
     from prosthesis_grasp.emg.replay import (
         NINAPRO_EXTENSOR,
         NINAPRO_FLEXOR,
-        RecordingTooShortError,
+        check_rest_span,
         load_csv,
         load_ninapro_mat,
         resample,
+        span_slice,
     )
     from prosthesis_grasp.emg.trigger import EmgTrigger, TriggerConfig
 
     path = Path(args.file)
     if path.suffix.lower() == ".mat":
-        flexor = int(args.flexor) if args.flexor is not None else NINAPRO_FLEXOR
-        extensor = int(args.extensor) if args.extensor is not None else NINAPRO_EXTENSOR
+        flexor = _column_index("--flexor", args.flexor, NINAPRO_FLEXOR)
+        extensor = _column_index("--extensor", args.extensor, NINAPRO_EXTENSOR)
         rec = load_ninapro_mat(path, args.fs, flexor, extensor, args.scale)
     else:
         names = None
         if args.flexor is not None or args.extensor is not None:
+            if args.flexor is None or args.extensor is None:
+                raise ConfigError(
+                    f"a CSV channel mapping names both columns; got --flexor {args.flexor!r} "
+                    f"and --extensor {args.extensor!r} (omit both for a file with exactly the "
+                    f"two channel columns after time)"
+                )
             names = (str(args.flexor), str(args.extensor))
         rec = load_csv(path, names, args.scale)
     rec = resample(rec, args.rate)
     config = TriggerConfig.for_rate(rec.fs_hz, mode=args.mode)
-    n = rec.samples.shape[0]
-
-    def span(s: tuple[float, float]) -> slice:
-        a, b = (min(round(v * rec.fs_hz), n) for v in s)
-        if b - a < 1:
-            raise RecordingTooShortError(f"{path}: span {s} s is outside the {rec.duration_s:g} s")
-        return slice(a, b)
-
-    mvc = rec.samples if args.mvc is None else rec.samples[span(args.mvc)]
-    calibration = calibrate(rec.samples[span(args.rest)], mvc, config.processing, config.detector)
+    check_rest_span(rec, args.rest, config.processing)
+    rest = rec.samples[span_slice(rec, args.rest, "rest")]
+    mvc = rec.samples if args.mvc is None else rec.samples[span_slice(rec, args.mvc, "MVC")]
+    calibration = calibrate(rest, mvc, config.processing, config.detector)
     trigger = EmgTrigger(config, calibration)
     trace = trigger.process_traced(rec.samples)
     print(f"{path}: {rec.duration_s:.3f} s at {rec.fs_hz:g} Hz, {len(trace.commands)} commands")

@@ -19,8 +19,9 @@ from scipy import io as sio
 from scipy import signal as sps
 
 from prosthesis_grasp._checks import as_array, check_positive
+from prosthesis_grasp.emg.processing import EmgProcessor, ProcessingConfig
 from prosthesis_grasp.emg.signal import N_CHANNELS
-from prosthesis_grasp.errors import DataFormatError
+from prosthesis_grasp.errors import ConfigError, DataFormatError
 
 __all__ = [
     "MAX_RATE_HZ",
@@ -43,11 +44,13 @@ __all__ = [
     "SampleRateError",
     "UnreadableFileError",
     "as_recording",
+    "check_rest_span",
     "load_csv",
     "load_ninapro_mat",
     "resample",
     "save_csv",
     "save_ninapro_mat",
+    "span_slice",
 ]
 
 #: 0-based ``emg`` columns of the flexor / extensor digitorum superficialis in Ninapro DB2.
@@ -61,6 +64,16 @@ MAX_RATE_HZ = 20000.0
 JITTER_TOLERANCE = 0.05
 #: Fewest samples a recording may have.
 MIN_SAMPLES = 16
+#: Largest activity allowed in a rest span: its envelope above the recording's quiet level, as
+#: a fraction of the recording's peak envelope above that level. Rest surface EMG stays within
+#: a few per cent of its contraction level; a command contraction (30 % MVC for the virtual
+#: user) reaches the peak. A rest span over a burst would calibrate the detector's thresholds
+#: above the bursts it has to detect.
+REST_MAX_ACTIVITY = 0.1
+#: Quantile of the recording's envelope taken as its quiet (rest) level.
+QUIET_QUANTILE = 0.05
+#: Filter transient dropped from the start of a processed recording, s (as ``calibrate``).
+SETTLE_S = 0.2
 
 
 class EmgReplayError(DataFormatError):
@@ -169,6 +182,14 @@ def _check_rate(fs: float, where: str) -> None:
         )
 
 
+def _check_distinct(flexor: object, extensor: object, where: str) -> None:
+    """Refuse one column mapped to both channels (every flexion would read as co-contraction)."""
+    if flexor == extensor:
+        raise ChannelMappingError(
+            f"{where}: flexor and extensor columns must differ; got {flexor!r} twice"
+        )
+
+
 def _existing(path: str | Path) -> Path:
     p = Path(path)
     if not p.is_file():
@@ -195,8 +216,11 @@ def load_csv(
     """
     p = _existing(path)
     check_positive("scale", scale)
-    with p.open(encoding="utf-8") as fh:
-        header = [h.strip() for h in fh.readline().strip().split(",")]
+    try:
+        with p.open(encoding="utf-8") as fh:
+            header = [h.strip() for h in fh.readline().strip().split(",")]
+    except UnicodeDecodeError as exc:
+        raise _not_text(p, exc) from exc
     if not header or header[0].lower() not in ("time", "time_s"):
         raise MissingColumnError(
             f"{p}: the first header column must be 'time' or 'time_s' (s); got header {header}"
@@ -210,6 +234,8 @@ def load_csv(
             )
         cols = [1, 2]
     else:
+        if len(channels) == N_CHANNELS:
+            _check_distinct(channels[0], channels[1], str(p))
         missing = [c for c in channels if c not in names]
         if missing or len(channels) != N_CHANNELS:
             raise MissingColumnError(
@@ -219,6 +245,8 @@ def load_csv(
         cols = [1 + names.index(c) for c in channels]
     try:
         data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
+    except UnicodeDecodeError as exc:
+        raise _not_text(p, exc) from exc
     except ValueError as exc:
         raise MalformedValueError(f"{p}: not a numeric CSV table: {exc}") from exc
     if data.shape[1] != len(header):
@@ -246,6 +274,14 @@ def load_csv(
             f"{step:g} s; got a deviation of {jitter:.1%}"
         )
     return EmgRecording(x, 1.0 / step, str(p))
+
+
+def _not_text(p: Path, exc: UnicodeDecodeError) -> UnreadableFileError:
+    return UnreadableFileError(
+        f"{p}: not a text CSV file (byte 0x{exc.object[exc.start]:02x} at offset {exc.start} "
+        f"is not UTF-8); expected a header row such as 'time,flexor,extensor' and rows of "
+        f"numbers, or a .mat file"
+    )
 
 
 def save_csv(
@@ -304,20 +340,30 @@ def load_ninapro_mat(
             raise ChannelMappingError(
                 f"{p}: {name} column must lie in [0, {n_el - 1}] for {n_el} electrodes; got {col}"
             )
-    if flexor == extensor:
-        raise ChannelMappingError(
-            f"{p}: flexor and extensor columns must differ; got {flexor} twice"
-        )
+    _check_distinct(flexor, extensor, str(p))
     if fs_hz is None:
         if "frequency" not in content:
             raise SampleRateError(
                 f"{p}: no 'frequency' field; pass fs_hz (Ninapro DB2 records at 2000 Hz)"
             )
-        fs_hz = float(np.asarray(content["frequency"]).ravel()[0])
+        fs_hz = _read_frequency(content["frequency"], p)
     x = emg[:, [flexor, extensor]].astype(np.float64) * scale
     _check_samples(x, str(p))
     _check_rate(float(fs_hz), str(p))
     return EmgRecording(x, float(fs_hz), str(p))
+
+
+def _read_frequency(value: object, p: Path) -> float:
+    """The sampling rate held in a ``.mat`` file's ``frequency`` field: one number, Hz."""
+    arr = np.asarray(value)
+    accepted = "one number in Hz (Ninapro DB2: 2000); or pass fs_hz (--fs)"
+    if arr.size != 1:
+        got = "an empty field" if arr.size == 0 else f"{arr.size} values {arr.ravel()[:4]}"
+        raise SampleRateError(f"{p}: 'frequency' must hold {accepted}; got {got}")
+    item = arr.ravel()[0]
+    if not np.issubdtype(arr.dtype, np.number) or np.issubdtype(arr.dtype, np.complexfloating):
+        raise SampleRateError(f"{p}: 'frequency' must hold {accepted}; got {str(item)!r}")
+    return float(item)
 
 
 def save_ninapro_mat(path: str | Path, recording: EmgRecording, n_electrodes: int = 12) -> None:
@@ -351,6 +397,76 @@ def resample(recording: EmgRecording, fs_hz: float, max_denominator: int = 1000)
         return EmgRecording(recording.samples, recording.fs_hz, recording.source)
     y = sps.resample_poly(recording.samples, ratio.numerator, ratio.denominator, axis=0)
     return EmgRecording(y, float(fs_hz), recording.source)
+
+
+def span_slice(recording: EmgRecording, span: tuple[float, float], what: str) -> slice:
+    """The samples of ``span`` ``(start, end)`` (s) of ``recording``.
+
+    Raises:
+        ConfigError: the span is not ``0 <= start < end`` or ends after the recording.
+    """
+    start, end = (float(v) for v in span)
+    where = recording.source or "recording"
+    length = recording.duration_s
+    if not (np.isfinite(start) and np.isfinite(end) and 0.0 <= start < end):
+        raise ConfigError(f"{where}: {what} span must satisfy 0 <= START < END s; got {span}")
+    # Half a sample of tolerance: an END at the recording's length is inside it.
+    if end > length + 0.5 / recording.fs_hz:
+        raise ConfigError(
+            f"{where}: {what} span {start:g}:{end:g} s ends after the recording, which is "
+            f"{length:g} s long; choose START:END within 0:{length:g}"
+        )
+    n = recording.samples.shape[0]
+    a, b = (min(round(v * recording.fs_hz), n) for v in (start, end))
+    return slice(a, max(b, a + 1))
+
+
+def check_rest_span(
+    recording: EmgRecording,
+    span: tuple[float, float],
+    processing: ProcessingConfig,
+    max_activity: float = REST_MAX_ACTIVITY,
+) -> None:
+    """Refuse a rest span that overlaps muscle activity.
+
+    The envelope of the whole recording (``processing``, the first :data:`SETTLE_S` dropped) is
+    compared, per channel, with its quiet level (the :data:`QUIET_QUANTILE` quantile) and its
+    peak: inside the rest span the envelope must stay below
+    ``quiet + max_activity * (peak - quiet)``.
+
+    Raises:
+        ConfigError: the span is outside the recording (:func:`span_slice`), or the envelope
+            rises above that level in it; the message gives the burst's extent and level.
+    """
+    rest = span_slice(recording, span, "rest")
+    fs = recording.fs_hz
+    envelope = EmgProcessor(processing, n_channels=N_CHANNELS).process(recording.samples).envelope
+    skip = min(round(SETTLE_S * fs), envelope.shape[0] - 1)
+    body = envelope[skip:]
+    quiet = np.quantile(body, QUIET_QUANTILE, axis=0)
+    peak = body.max(axis=0)
+    activity = (envelope - quiet) / np.maximum(peak - quiet, np.finfo(float).tiny)
+    lo = max(rest.start, skip)
+    if lo >= rest.stop:
+        return
+    inside = activity[lo : rest.stop]
+    k, channel = (int(v) for v in np.unravel_index(int(np.argmax(inside)), inside.shape))
+    level = float(inside[k, channel])
+    if level <= max_activity:
+        return
+    active = activity[:, channel] > max_activity
+    i = j = lo + k
+    while i > skip and active[i - 1]:
+        i -= 1
+    while j + 1 < active.size and active[j + 1]:
+        j += 1
+    name = ("flexor", "extensor")[channel]
+    raise ConfigError(
+        f"{recording.source or 'recording'}: rest span {span[0]:g}:{span[1]:g} s overlaps a "
+        f"{name} burst from {i / fs:.2f} to {(j + 1) / fs:.2f} s (its envelope reaches "
+        f"{level:.0%} of the recording's peak above its quiet level; a rest span must stay "
+        f"below {max_activity:.0%}); choose a quiet stretch with --rest START:END"
+    )
 
 
 class RecordingSource:

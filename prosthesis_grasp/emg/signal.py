@@ -231,7 +231,7 @@ class SyntheticEmg:
             # Lift-off episodes are rare: loop over them, not over samples.
             mask = idx < self._liftoff_left[ch]
             end = int(self._liftoff_left[ch])
-            for s in np.flatnonzero(starts[:, ch]):
+            for s in np.flatnonzero(starts[:, ch]).tolist():
                 if s >= end:
                     mask[s : s + length] = True
                     end = s + length

@@ -53,7 +53,7 @@ def test_mesh_files_are_read_and_placed(tmp_path):
     assert mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-9)
     bad = tmp_path / "bad.stl"
     bad.write_bytes(b"solid nothing\nendsolid nothing\n")
-    with pytest.raises(MeshError, match=re.escape(f"mesh file {str(bad)!r}")):
+    with pytest.raises(MeshError, match=re.escape(f"{bad}: not a triangle mesh (no faces found)")):
         resolve_object_mesh(str(bad))
 
 
@@ -65,7 +65,16 @@ def test_mesh_files_are_read_and_placed(tmp_path):
         ("cylinder:radius=0.03", ConfigError, "cylinder needs radius, height; missing height"),
         ("box:x=0.1,y=0.1,w=0.1", ConfigError, "box parameter 'w=0.1' is not of the form"),
         ("sphere:radius=big", ConfigError, "sphere radius must be a number in m; got 'big'"),
-        ("sphere:radius=-1", ConfigError, r"sphere radius must lie in \(0, 2\] m; got -1\.0 m"),
+        (
+            "sphere:radius=-1",
+            ConfigError,
+            r"sphere radius must be a positive number of m; got -1\.0",
+        ),
+        (
+            "sphere:radius=inf",
+            ConfigError,
+            r"sphere radius must be a positive number of m; got inf",
+        ),
     ],
 )
 def test_bad_object_specs(spec, error, message):

@@ -13,10 +13,12 @@ from prosthesis_grasp.trajectories.generate import (
 from prosthesis_grasp.trajectories.poses import (
     GoalPose,
     InfeasibleTrajectoryError,
+    check_object_mesh,
     goal_from_mesh,
     look_at_rotation,
     sample_start_positions,
 )
+from prosthesis_grasp.trajectories.timing import minimum_jerk
 from prosthesis_grasp.trajectories.trajectory import Trajectory, TrajectorySample
 
 __all__ = [
@@ -28,9 +30,11 @@ __all__ = [
     "TrajectorySample",
     "bezier",
     "bezier_derivative",
+    "check_object_mesh",
     "goal_from_mesh",
     "in_field_of_view",
     "look_at_rotation",
+    "minimum_jerk",
     "plan_trajectory",
     "sample_start_positions",
     "sample_trajectories",

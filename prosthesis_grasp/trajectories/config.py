@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -20,7 +22,9 @@ PROFILES = ("constant", "minimum_jerk")
 FOV_POLICIES = ("resample", "raise", "report")
 
 
-def _check_interval(name: str, value: tuple[float, float], low: float, high: float, unit: str):
+def _check_interval(
+    name: str, value: tuple[float, float], low: float, high: float, unit: str
+) -> tuple[float, float]:
     """Return ``value`` as a float pair ``(a, b)`` with ``low <= a <= b <= high``."""
     try:
         a, b = (float(v) for v in value)
@@ -212,11 +216,48 @@ class TrajectoryConfig:
             UnknownNameError: a key is not a field; the message lists the fields.
             ConfigError: a value is out of range.
         """
+        hints = typing.get_type_hints(cls)
         names = [f.name for f in dataclasses.fields(cls)]
         unknown = sorted(set(values) - set(names))
         if unknown:
             raise UnknownNameError(
                 f"no trajectory config field {unknown[0]!r}; fields are: {', '.join(sorted(names))}"
             )
-        kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in values.items()}
+        kwargs: dict[str, Any] = {k: _coerce(k, v, hints[k]) for k, v in values.items()}
         return cls(**kwargs)
+
+
+def _number(name: str, value: Any, kind: type) -> Any:
+    """``value`` as a ``kind`` (float or int); numeric strings are accepted because YAML 1.1
+    reads ``3e-2`` (no dot) as a string."""
+    if isinstance(value, str):
+        with contextlib.suppress(ValueError):
+            value = float(value.strip())
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        what = "an integer" if kind is int else "a number"
+        raise ConfigError(f"trajectory config field {name!r} must be {what}; got {value!r}")
+    if kind is int:
+        if not float(value).is_integer():
+            raise ConfigError(f"trajectory config field {name!r} must be an integer; got {value!r}")
+        return int(value)
+    return float(value)
+
+
+def _coerce(name: str, value: Any, hint: Any) -> Any:
+    """Check ``value`` against the field's type and convert numbers (the checks of
+    ``__post_init__`` then see floats and ints only)."""
+    args = typing.get_args(hint)
+    if value is None and type(None) in args:
+        return None
+    if typing.get_origin(hint) is tuple:
+        if not isinstance(value, list | tuple) or len(value) != len(args):
+            raise ConfigError(
+                f"trajectory config field {name!r} must be a pair [min, max]; got {value!r}"
+            )
+        return tuple(_number(name, v, a) for v, a in zip(value, args, strict=True))
+    kind = next((a for a in (*args, hint) if a in (float, int, str)), None)
+    if kind is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"trajectory config field {name!r} must be a name; got {value!r}")
+        return value
+    return _number(name, value, kind or float)

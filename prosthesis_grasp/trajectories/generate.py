@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 import numpy as np
@@ -9,7 +10,7 @@ import trimesh
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation, Slerp
 
-from prosthesis_grasp._checks import as_array
+from prosthesis_grasp._checks import as_array, check_range
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.trajectories.bezier import (
     arc_length_table,
@@ -22,6 +23,7 @@ from prosthesis_grasp.trajectories.fov import CameraView, in_field_of_view
 from prosthesis_grasp.trajectories.poses import (
     GoalPose,
     InfeasibleTrajectoryError,
+    check_object_mesh,
     first_hit,
     goal_from_mesh,
     look_at_rotation,
@@ -29,10 +31,12 @@ from prosthesis_grasp.trajectories.poses import (
     sample_start_positions,
 )
 from prosthesis_grasp.trajectories.timing import PEAK_SPEED_FACTOR, phase, phase_rate
-from prosthesis_grasp.trajectories.trajectory import Trajectory, root_from_tool
+from prosthesis_grasp.trajectories.trajectory import WORKSPACE_LIMIT, Trajectory, root_from_tool
 from prosthesis_grasp.transforms import Pose, matrix_to_quat, quat_from_scipy, quat_to_scipy
 
 __all__ = ["as_generator", "plan_trajectory", "sample_trajectories", "sample_trajectory"]
+
+logger = logging.getLogger(__name__)
 
 #: Samples of the arc-length table used to reparameterise the Bezier curve by distance.
 _ARC_SAMPLES = 513
@@ -338,16 +342,22 @@ def sample_trajectory(
     Raises:
         InfeasibleTrajectoryError: nothing met the constraints within ``config.max_attempts``
             attempts, or the view check failed with ``fov_policy="raise"``.
+        MeshError: the mesh is empty, not finite or not sized in m (:func:`check_object_mesh`).
+        ConfigError: the table height lies outside the workspace (:data:`WORKSPACE_LIMIT`).
     """
     cfg = TrajectoryConfig() if config is None else config
     if not isinstance(cfg, TrajectoryConfig):
         raise ConfigError(f"config must be a TrajectoryConfig; got {cfg!r}")
     gen = as_generator(rng)
     frame = Pose() if tool_frame is None else tool_frame
+    check_object_mesh(mesh)
+    table = check_range(
+        "table height", float(as_array("table height", table_height, ())),
+        -WORKSPACE_LIMIT, WORKSPACE_LIMIT, unit="m",
+    )  # fmt: skip
     center = object_center(mesh)
     low, high = np.asarray(mesh.bounds, dtype=float)[:, 2]
     center[2] = low + cfg.aim_height * (high - low)
-    table = float(as_array("table height", table_height, ()))
     side = cfg.side_grasp_height is not None and high - low >= cfg.side_grasp_height
     tilted = cfg.low_grasp_tilt is not None and not side
     reason = ""
@@ -365,6 +375,7 @@ def sample_trajectory(
         result = _try_plan(start, goal.pose, cfg, gen, frame, None, table)
         if isinstance(result, str):
             reason = result
+            logger.debug("attempt %d rejected: %s", attempt, reason)
             continue
         meta = dict(result.metadata)
         meta.update(
@@ -388,6 +399,7 @@ def sample_trajectory(
             meta.update(fov_checked=True, fov_violations=violations)
             if violations and cfg.fov_policy == "resample":
                 reason = f"the object left the camera view at {violations} samples"
+                logger.debug("attempt %d rejected: %s", attempt, reason)
                 continue
             if violations and cfg.fov_policy == "raise":
                 first = float(result.times[approach][~visible][0])
@@ -421,14 +433,32 @@ def sample_trajectories(
     tool_frame: Pose | None = None,
     table_height: float = 0.0,
     camera: CameraView | None = None,
+    progress: bool = False,
 ) -> list[Trajectory]:
-    """Sample ``n`` trajectories with :func:`sample_trajectory` from one generator."""
-    if int(n) != n or n < 1:
-        raise ConfigError(f"n must be a positive integer; got {n!r}")
+    """Sample ``n`` trajectories with :func:`sample_trajectory` from one generator.
+
+    Args:
+        mesh, config, rng, tool_frame, table_height, camera: as :func:`sample_trajectory`.
+        n: how many trajectories (a positive integer).
+        progress: show a tqdm progress bar on stderr (for command-line use; the draws, and so
+            the result, do not depend on it).
+
+    Raises:
+        ConfigError: ``n`` is not a positive integer; and as :func:`sample_trajectory`.
+    """
+    from tqdm import tqdm
+
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise ConfigError(f"n must be a positive integer (trajectories); got {n!r}")
     gen = as_generator(rng)
-    return [
-        sample_trajectory(
-            mesh, config, gen, tool_frame=tool_frame, table_height=table_height, camera=camera
+    check_object_mesh(mesh)
+    out: list[Trajectory] = []
+    for _ in tqdm(range(int(n)), desc="sampling trajectories", unit="traj", disable=not progress):
+        out.append(
+            sample_trajectory(
+                mesh, config, gen, tool_frame=tool_frame, table_height=table_height, camera=camera
+            )
         )
-        for _ in range(int(n))
-    ]
+    attempts = sum(int(t.metadata["attempts"]) for t in out)
+    logger.info("sampled %d trajectories in %d attempts", len(out), attempts)
+    return out

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
+import tempfile
 import zipfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -16,7 +18,15 @@ from prosthesis_grasp.errors import ConfigError, DataFormatError
 from prosthesis_grasp.trajectories.trajectory import Trajectory
 from prosthesis_grasp.transforms import Pose
 
-__all__ = ["SCHEMA", "SCHEMA_VERSION", "TrajectorySet", "load_trajectories", "save_trajectories"]
+__all__ = [
+    "SCHEMA",
+    "SCHEMA_VERSION",
+    "TrajectorySet",
+    "check_output_file",
+    "load_trajectories",
+    "npz_path",
+    "save_trajectories",
+]
 
 #: Value of the file's ``schema`` entry.
 SCHEMA = "prosthesis_grasp.trajectories"
@@ -57,6 +67,72 @@ class TrajectorySet:
         return self.trajectories[index]
 
 
+def check_output_file(
+    path: str | Path, what: str = "output file", example: str = "out.png"
+) -> Path:
+    """Check, before any work is done, that ``path`` can be written; return it.
+
+    The file may exist (it is replaced) but must not be a folder. Its folder must exist and be
+    writable, or be creatable: the nearest existing ancestor must be a writable folder (a probe
+    file is created and removed there, which also catches read-only and virtual file systems
+    such as ``/proc``).
+
+    Args:
+        path: the file to be written.
+        what: what the file is, for the message.
+        example: a file name suggested inside ``path`` when ``path`` is a folder.
+
+    Raises:
+        ConfigError: ``path`` is a folder, a parent is a file, or the folder is not writable;
+            the message says which folder and why.
+    """
+    out = Path(path)
+    if out.is_dir():
+        raise ConfigError(
+            f"{what} {str(out)!r} is a folder; give a file name, e.g. {str(out / example)!r}"
+        )
+    parent = out.parent
+    ancestor = parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise ConfigError(f"cannot write {what} {str(out)!r}: {str(ancestor)!r} is not a folder")
+    try:
+        with tempfile.NamedTemporaryFile(dir=ancestor, prefix=".write-probe-"):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        if ancestor == parent:
+            raise ConfigError(
+                f"cannot write {what} {str(out)!r}: the folder {str(parent)!r} is not "
+                f"writable ({reason})"
+            ) from exc
+        raise ConfigError(
+            f"cannot write {what} {str(out)!r}: the folder {str(parent)!r} does not exist and "
+            f"cannot be created in {str(ancestor)!r} ({reason})"
+        ) from exc
+    if out.exists() and not os.access(out, os.W_OK):
+        raise ConfigError(f"cannot write {what} {str(out)!r}: the file is read-only")
+    return out
+
+
+def npz_path(path: str | Path) -> Path:
+    """Return the file :func:`save_trajectories` writes for ``path`` (``.npz`` appended if
+    missing), after :func:`check_output_file`.
+
+    A folder is refused rather than written into: a trajectory set has no natural file name,
+    and writing ``folder.npz`` beside the folder would surprise.
+
+    Raises:
+        ConfigError: the file cannot be written (see :func:`check_output_file`).
+    """
+    given = Path(path)
+    if given.is_dir():
+        check_output_file(given, "trajectory file", "trajectories.npz")
+    out = given if given.suffix == ".npz" else given.with_name(given.name + ".npz")
+    return check_output_file(out, "trajectory file", "trajectories.npz")
+
+
 def save_trajectories(
     path: str | Path,
     trajectories: Sequence[Trajectory],
@@ -68,6 +144,9 @@ def save_trajectories(
     trajectory ``i``. Metadata must be JSON-compatible. Floats are stored as float64 (and JSON
     floats in shortest round-trip form), so loading gives back identical values.
 
+    The file is written next to its final name and then renamed into place, so an interrupted
+    write leaves any earlier file intact.
+
     Args:
         path: the file to write; parent folders are created. ``.npz`` is appended if missing.
         trajectories: one or more trajectories.
@@ -75,6 +154,10 @@ def save_trajectories(
 
     Returns:
         The path written.
+
+    Raises:
+        ConfigError: no trajectories, metadata that is not JSON, or a path that cannot be
+            written (a folder, or in a folder that is not writable; see :func:`npz_path`).
     """
     items = list(trajectories)
     if not items or not all(isinstance(t, Trajectory) for t in items):
@@ -83,9 +166,7 @@ def save_trajectories(
             f"trajectories must be a non-empty sequence of Trajectory; got {len(items)} items "
             f"of types {kinds}"
         )
-    out = Path(path)
-    if out.suffix != ".npz":
-        out = out.with_name(out.name + ".npz")
+    out = npz_path(path)
     names = sorted({name for t in items for name in t.events})
     events = np.array([[t.events.get(name, np.nan) for name in names] for t in items], dtype=float)
     try:
@@ -105,8 +186,19 @@ def save_trajectories(
     }
     for name in _ARRAYS:
         arrays[name] = np.concatenate([getattr(t, name) for t in items], axis=0)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(out, **arrays)
+    # The stub's keyword ``allow_pickle: bool`` could be filled by a ``**dict`` of arrays, so
+    # mypy rejects the unpacking; the names here are the schema's, never ``allow_pickle``.
+    savez: Callable[..., None] = np.savez_compressed
+    part = out.with_name(f".{out.name}.{os.getpid()}.part")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        with part.open("wb") as handle:
+            savez(handle, **arrays)
+        os.replace(part, out)
+    except OSError as exc:
+        raise ConfigError(f"cannot write trajectory file {str(out)!r}: {exc}") from exc
+    finally:
+        part.unlink(missing_ok=True)
     return out
 
 

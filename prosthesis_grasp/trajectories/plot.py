@@ -11,10 +11,32 @@ import trimesh
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.trajectories.trajectory import Trajectory
 
-__all__ = ["plot_trajectories"]
+__all__ = ["check_image_file", "plot_trajectories"]
 
 #: Most mesh faces drawn (a regular subset of larger meshes is drawn, for speed).
 _MAX_FACES = 4000
+
+
+def check_image_file(path: str | Path) -> Path:
+    """Check that ``path`` names an image matplotlib can write there (format from the suffix).
+
+    Raises:
+        ConfigError: the suffix is no format matplotlib writes (the message lists them), or the
+            file cannot be written (see :func:`~prosthesis_grasp.trajectories.io.
+            check_output_file`).
+    """
+    from matplotlib.figure import Figure
+
+    from prosthesis_grasp.trajectories.io import check_output_file
+
+    out = Path(path)
+    formats = sorted(Figure().canvas.get_supported_filetypes())
+    if out.suffix.lower().lstrip(".") not in formats:
+        raise ConfigError(
+            f"plot file {str(out)!r}: the suffix {out.suffix!r} names no image format; "
+            f"accepted: {', '.join('.' + f for f in formats)}"
+        )
+    return check_output_file(out, "plot file", "trajectories.png")
 
 
 def plot_trajectories(
@@ -43,12 +65,16 @@ def plot_trajectories(
 
     Returns:
         The path written.
+
+    Raises:
+        ConfigError: no trajectories, or ``out`` cannot be written (:func:`check_image_file`).
     """
     import matplotlib.pyplot as plt
 
     items = list(trajectories)
     if not items:
         raise ConfigError("plot_trajectories needs at least one trajectory; got none")
+    path = check_image_file(out)
     fig = plt.figure(figsize=(7.0, 6.0))
     ax = fig.add_subplot(projection="3d")
     colours = plt.get_cmap("viridis")(np.linspace(0.0, 1.0, len(items)))
@@ -103,8 +129,11 @@ def plot_trajectories(
     ax.set_zlabel("z (m)")
     ax.legend(loc="upper left")
     ax.set_title(title or f"{len(items)} approach trajectories (palm frame)")
-    path = Path(out)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=110)
+    except OSError as exc:
+        raise ConfigError(f"cannot write plot file {str(path)!r}: {exc}") from exc
+    finally:
+        plt.close(fig)
     return path

@@ -17,6 +17,7 @@ __all__ = [
     "V_AUX",
     "GoalPose",
     "InfeasibleTrajectoryError",
+    "check_object_mesh",
     "first_hit",
     "goal_from_mesh",
     "goal_rotation",
@@ -43,6 +44,45 @@ class InfeasibleTrajectoryError(ConfigError):
 
 def _unit(v: NDArray[np.float64], axis: int = -1) -> NDArray[np.float64]:
     return v / np.linalg.norm(v, axis=axis, keepdims=True)
+
+
+def check_object_mesh(mesh: trimesh.Trimesh, name: str = "object mesh") -> None:
+    """Check that ``mesh`` is an object the hand can be sent to: finite, and sized in m.
+
+    The size bounds are the object library's (:data:`~prosthesis_grasp.objects.spec.
+    MIN_OBJECT_EXTENT` to :data:`~prosthesis_grasp.objects.spec.MAX_OBJECT_EXTENT` for the
+    largest bounding-box extent), so a mesh that ``objects import`` refuses is refused here too.
+
+    Args:
+        mesh: the object (m).
+        name: what the mesh is, for the message (the object spec or the file).
+
+    Raises:
+        MeshError: not a non-empty triangle mesh, a vertex is NaN or infinite, or the largest
+            extent is out of range (the message gives the extent, the bound and its reason).
+    """
+    from prosthesis_grasp.objects.spec import MAX_OBJECT_EXTENT, MIN_OBJECT_EXTENT
+
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise MeshError(f"{name} must be a non-empty trimesh.Trimesh; got {mesh!r}")
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    bad = ~np.isfinite(vertices).all(axis=1)
+    if bad.any():
+        raise MeshError(
+            f"{name}: {int(bad.sum())} of {len(vertices)} vertices are not finite (NaN or inf); "
+            "every coordinate must be a finite number of m"
+        )
+    largest = float(np.ptp(vertices, axis=0).max())
+    if largest > MAX_OBJECT_EXTENT:
+        raise MeshError(
+            f"{name}: largest extent {largest:.4g} m exceeds {MAX_OBJECT_EXTENT:g} m, the "
+            "largest hand-held object; a mesh in mm or cm must be scaled to m"
+        )
+    if largest < MIN_OBJECT_EXTENT:
+        raise MeshError(
+            f"{name}: largest extent {largest:.4g} m is below {MIN_OBJECT_EXTENT:g} m, the "
+            "smallest object the hand can pick up; a mesh in another unit must be scaled to m"
+        )
 
 
 def object_center(mesh: trimesh.Trimesh) -> NDArray[np.float64]:

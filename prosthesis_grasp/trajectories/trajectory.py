@@ -16,10 +16,40 @@ from prosthesis_grasp._checks import as_array
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.transforms import Pose, quat_from_scipy, quat_multiply, quat_to_scipy
 
-__all__ = ["UNIT_QUAT_TOL", "Trajectory", "TrajectorySample", "root_from_tool", "tool_from_root"]
+__all__ = [
+    "UNIT_QUAT_TOL",
+    "WORKSPACE_LIMIT",
+    "Trajectory",
+    "TrajectorySample",
+    "check_workspace",
+    "root_from_tool",
+    "tool_from_root",
+]
 
 #: Largest |norm - 1| of a stored quaternion (dimensionless).
 UNIT_QUAT_TOL = 1e-9
+
+#: Largest |coordinate| (m) of a hand position in the world frame. The simulated scene spans
+#: about a metre around the origin and a motion-capture room a few metres; a coordinate beyond
+#: 10 m is a recording in another unit (mm) or a corrupt value.
+WORKSPACE_LIMIT = 10.0
+
+
+def check_workspace(what: str, positions: NDArray[np.float64]) -> None:
+    """Check that every coordinate of ``positions`` (m, ``(N, 3)``) is within
+    :data:`WORKSPACE_LIMIT` of the world origin.
+
+    Raises:
+        ConfigError: naming the first sample outside, its position and the bound.
+    """
+    outside = np.any(np.abs(positions) > WORKSPACE_LIMIT, axis=-1)
+    if np.any(outside):
+        k = int(np.flatnonzero(outside)[0])
+        raise ConfigError(
+            f"{what} must lie within {WORKSPACE_LIMIT:g} m of the world origin in x, y and z "
+            f"(the scene and a motion-capture room fit; farther is another unit such as mm, "
+            f"or a corrupt value); sample {k} is at {positions[k].tolist()} m"
+        )
 
 
 def _frozen(array: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -111,6 +141,7 @@ class Trajectory:
                 f"{float(times[k + 1])!r} s at samples {k} and {k + 1}"
             )
         positions = as_array("trajectory positions", self.positions, (n, 3))
+        check_workspace("trajectory positions", positions)
         quats = as_array("trajectory quaternions", self.quaternions, (n, 4))
         error = np.abs(np.linalg.norm(quats, axis=1) - 1.0)
         if np.any(error > UNIT_QUAT_TOL):

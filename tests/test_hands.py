@@ -3,6 +3,8 @@ actuation, the generated model folder, and errors."""
 
 from __future__ import annotations
 
+import re
+import shutil
 from pathlib import Path
 
 import mujoco
@@ -33,13 +35,175 @@ from prosthesis_grasp.hands.mia import (
 
 ROOT = Path(__file__).resolve().parents[1]
 MODEL_DIR = ROOT / "models" / "mia_hand"
-REFERENCE = ROOT.parent / "shared" / "reference" / "mia_hand_description"
-REFERENCE_URDF = REFERENCE / "urdf" / "mia_hand.urdf"
-needs_reference = pytest.mark.skipif(
-    not REFERENCE_URDF.is_file(),
-    reason=f"reference URDF not found at {REFERENCE_URDF} (../shared beside the project root)",
-)
+#: The project's own three-digit test hand, a ROS package (tests/data/pg_test_hand/README.md).
+TEST_PACKAGE = Path(__file__).resolve().parent / "data" / "pg_test_hand"
+TEST_URDF = TEST_PACKAGE / "urdf" / "pg_test_hand.urdf"
 TIPS = ("index_tip", "middle_tip", "ring_tip", "little_tip", "thumb_tip")
+
+Vec3 = tuple[float, float, float]
+#: A kinematic tree as facts: child link -> (parent link, joint name or None for a fixed joint,
+#: origin xyz (m), origin rpy (rad), joint axis in the child frame or None).
+Tree = dict[str, tuple[str, str | None, Vec3, Vec3, Vec3 | None]]
+
+# Prensilia's Mia hand description, as facts (Prensilia ``mia_hand_description`` v1.0.2,
+# ``urdf/mia_hand.urdf``, BSD): joint origins and axes, and the fingertip collision spheres'
+# centres in their links. Every revolute joint turns about its local z axis.
+_Z: Vec3 = (0.0, 0.0, 1.0)
+PRENSILIA_TREE: Tree = {
+    "index_fle": (
+        "palm",
+        "j_index_fle",
+        (0.026305504, 0.11021702, -0.021520771),
+        (-0.596919358, 1.415553689, -0.749806523),
+        _Z,
+    ),
+    "index_sensor": (
+        "index_fle",
+        None,
+        (-0.000399255, 0.024237007, -0.000183955),
+        (0.000630725, -0.000209123, 0.172082633),
+        None,
+    ),
+    "middle_fle": (
+        "palm",
+        "j_mrl_fle",
+        (0.00514942, 0.113555029, -0.024345273),
+        (-1.570794106, 1.483529925, -1.570793986),
+        _Z,
+    ),
+    "middle_sensor": (
+        "middle_fle",
+        None,
+        (0.000444004, 0.025497464, 5.81e-07),
+        (1.8e-08, 2.07e-07, -3e-08),
+        None,
+    ),
+    "ring_fle": (
+        "palm",
+        "j_ring_fle",
+        (-0.012250358, 0.112028912, -0.023936352),
+        (1.150808096, 1.681244493, 1.321779966),
+        _Z,
+    ),
+    "little_fle": (
+        "palm",
+        "j_little_fle",
+        (-0.027859999, 0.107325219, -0.020605115),
+        (1.278342605, 1.775918841, 1.627186179),
+        _Z,
+    ),
+    "thumb_opp": (
+        "palm",
+        "j_thumb_opp",
+        (0.013073999, 0.068108179, -0.001949422),
+        (1.43719089, 0.369162768, 0.318591952),
+        _Z,
+    ),
+    "thumb_sensor": (
+        "thumb_opp",
+        None,
+        (-5.942e-06, 0.008997655, 2.453e-06),
+        (-1.56e-07, 4.8e-08, -6e-08),
+        None,
+    ),
+    "thumb_fle": (
+        "thumb_sensor",
+        "j_thumb_fle",
+        (-2.7433e-05, 0.008989773, -1.0513e-05),
+        (-1.570600271, -1.132572651, 1.570515633),
+        _Z,
+    ),
+}
+#: Fingertip sphere centres (link, position in the link, m) [Prensilia URDF, collision_*_tip].
+PRENSILIA_TIPS: dict[str, tuple[str, Vec3]] = {
+    "index_tip": ("index_sensor", (-0.010449275, 0.059659205, 0.000670571)),
+    "middle_tip": ("middle_sensor", (-0.020539736, 0.056403738, 0.000735376)),
+    "ring_tip": ("ring_fle", (-0.018231211, 0.076642096, -0.000189718)),
+    "little_tip": ("little_fle", (-0.016595591, 0.064731956, -0.000363789)),
+    "thumb_tip": ("thumb_fle", (0.015702197, 0.069963992, -0.00075978)),
+}
+#: Joint limits (lower, upper rad), effort (N m), velocity (rad/s), damping (N m s/rad)
+#: [Prensilia URDF]. j_index_fle is signed there; ring and little mimic j_mrl_fle 1:1.
+PRENSILIA_JOINTS: dict[str, tuple[tuple[float, float], float, float, float]] = {
+    "j_index_fle": ((-1.399999976, 1.399999976), 1.75, 3.140000105, 0.1),
+    "j_mrl_fle": ((0.0, 1.396260023), 1.75, 3.140000105, 0.1),
+    "j_ring_fle": ((0.0, 1.396260023), 1.75, 3.140000105, 0.1),
+    "j_little_fle": ((0.0, 1.396260023), 1.75, 3.140000105, 0.1),
+    "j_thumb_opp": ((-0.628318548, 0.0), 3.5, 4.0, 0.2),
+    "j_thumb_fle": ((0.0, 1.134500027), 3.5, 1.570000052, 0.1),
+}
+#: Link masses (kg) [Prensilia URDF]; they sum to 0.444 kg.
+PRENSILIA_MASSES: dict[str, float] = {
+    "palm": 0.273999989,
+    "index_fle": 0.0113,
+    "index_sensor": 0.0132,
+    "middle_fle": 0.0123,
+    "middle_sensor": 0.0132,
+    "ring_fle": 0.0263,
+    "little_fle": 0.0207,
+    "thumb_opp": 0.013,
+    "thumb_sensor": 0.000643,
+    "thumb_fle": 0.0592,
+}
+
+# The test hand's figures as written in tests/data/pg_test_hand/urdf/pg_test_hand.urdf.
+_X: Vec3 = (1.0, 0.0, 0.0)
+TEST_HAND_TREE: Tree = {
+    "digit_a": ("palm", "j_a_fle", (0.025, 0.1, 0.0), (0.1, -0.2, 0.05), _X),  # axis "2 0 0"
+    "digit_b": ("palm", "j_b_fle", (-0.025, 0.1, 0.0), (-0.1, -0.2, -0.05), _X),
+    "thumb_base": ("palm", "j_thumb_opp", (0.04, 0.03, 0.01), (0.0, 0.4, 0.2), (0.0, 1.0, 0.0)),
+    "thumb_sensor": ("thumb_base", None, (0.01, 0.01, 0.0), (0.05, 0.0, -0.1), None),
+    "thumb_fle": ("thumb_sensor", "j_thumb_fle", (0.0, 0.012, 0.0), (0.0, 0.0, -0.5), _X),
+}
+TEST_HAND_TIPS: dict[str, tuple[str, Vec3]] = {
+    "a_tip": ("digit_a", (0.0, 0.04, 0.002)),
+    "b_tip": ("digit_b", (0.0, 0.04, 0.002)),
+    "thumb_tip": ("thumb_fle", (0.0, 0.045, 0.0)),
+}
+
+
+def _rotation(axis: Vec3, angle: float) -> np.ndarray:
+    """Rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    k = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+
+
+def _urdf_rpy(rpy: Vec3) -> np.ndarray:
+    """URDF's rpy: roll about the fixed x axis, then pitch about fixed y, then yaw about fixed z."""
+    roll, pitch, yaw = rpy
+    return _rotation(_Z, yaw) @ _rotation((0.0, 1.0, 0.0), pitch) @ _rotation(_X, roll)
+
+
+def forward_kinematics(
+    tree: Tree, tips: dict[str, tuple[str, Vec3]], angles: dict[str, float]
+) -> dict[str, np.ndarray]:
+    """Tip positions in the root link's frame (m), computed from the facts alone (the test's
+    own implementation of URDF kinematics, independent of the importer and of MuJoCo)."""
+
+    def pose(link: str) -> tuple[np.ndarray, np.ndarray]:
+        if link not in tree:  # the root
+            return np.eye(3), np.zeros(3)
+        parent, joint, xyz, rpy, axis = tree[link]
+        r_parent, p_parent = pose(parent)
+        r = r_parent @ _urdf_rpy(rpy)
+        if joint is not None:
+            assert axis is not None
+            r = r @ _rotation(axis, angles[joint])
+        return r, p_parent + r_parent @ np.asarray(xyz)
+
+    out = {}
+    for name, (link, local) in tips.items():
+        r, p = pose(link)
+        out[name] = p + r @ np.asarray(local)
+    return out
+
+
+def sites_in_root(model, data, spec, names) -> dict[str, np.ndarray]:
+    """Site positions in the hand's root body frame (m)."""
+    root = model.body(spec.links[0].name).id
+    r, p = data.xmat[root].reshape(3, 3), data.xpos[root]
+    return {n: r.T @ (data.site(n).xpos - p) for n in names}
 
 
 def compiled(spec):
@@ -124,52 +288,150 @@ def test_free_floating_hand_steps_one_second_under_random_commands(name: str) ->
 
 
 # --------------------------------------------------------------------------- against the URDF
-@needs_reference
-def test_tip_sites_match_reference_urdf_within_1mm() -> None:
-    ours = mia_right()
-    reference = from_urdf(REFERENCE_URDF, balance_inertia=True)
-    m1, d1 = compiled(ours)
-    m2, d2 = compiled(reference)
+def test_tip_sites_match_prensilia_urdf_kinematics_within_1um() -> None:
+    """The Mia model's fingertip sites against forward kinematics of Prensilia's figures."""
+    spec = mia_right()
+    model, data = compiled(spec)
     rng = np.random.default_rng(20)
     worst = 0.0
     for _ in range(20):
-        angles = random_joint_angles(ours, rng)
-        set_joints(m1, d1, angles)
-        set_joints(m2, d2, angles)
-        for tip in TIPS:
-            error = np.linalg.norm(d1.site(tip).xpos - d2.site(tip).xpos)
-            worst = max(worst, error)
-    assert worst < 1e-3, f"worst fingertip error {worst * 1000:.3f} mm"
+        angles = random_joint_angles(spec, rng)
+        set_joints(model, data, angles)
+        expected = forward_kinematics(PRENSILIA_TREE, PRENSILIA_TIPS, angles)
+        ours = sites_in_root(model, data, spec, TIPS)
+        worst = max(worst, max(float(np.linalg.norm(ours[t] - expected[t])) for t in TIPS))
+    assert worst < 1e-6, f"worst fingertip error {worst * 1000:.6f} mm"
 
 
-@needs_reference
-def test_reference_urdf_import_resolves_packages_and_mimics() -> None:
-    spec = from_urdf(REFERENCE_URDF, balance_inertia=True)
-    assert spec.motor_names == ("j_index_fle", "j_mrl_fle", "j_thumb_opp", "j_thumb_fle")
+def test_joints_and_masses_match_prensilia_urdf_figures() -> None:
+    spec = mia_right()
+    for name, (limits, effort, velocity, damping) in PRENSILIA_JOINTS.items():
+        joint = spec.joint(name)
+        # The index finger flexes by |q| of the signed motor, so its joint spans 0 .. upper.
+        low = 0.0 if name == "j_index_fle" else limits[0]
+        assert joint.range == pytest.approx((low, limits[1]), abs=1e-9), name
+        assert joint.effort == pytest.approx(effort, rel=1e-9), name
+        assert joint.velocity == pytest.approx(velocity, rel=1e-9), name
+        assert joint.damping == pytest.approx(damping, rel=1e-9), name
+        assert joint.axis == pytest.approx(_Z, abs=1e-12), name
+    # The signed index motor spans +-255 units = +-1.396 rad (255 * 7.0074 / 1280, the driver's
+    # transmission, docs/MIA_HAND.md), inside the URDF's +-1.4 rad.
+    assert spec.motor("index").range == pytest.approx((-1.39601, 1.39601), abs=1e-5)
     mimics = {c.joint: c.mimic_of for c in spec.couplings if c.mechanism == "mimic"}
     assert mimics == {"j_ring_fle": "j_mrl_fle", "j_little_fle": "j_mrl_fle"}
-    # Every <visual> mesh of the file, resolved through package://mia_hand_description.
-    import xml.etree.ElementTree as ET
-
-    expected = len(ET.parse(REFERENCE_URDF).getroot().findall("link/visual/geometry/mesh"))
-    visuals = [g for link in spec.links for g in link.geoms if g.role == "visual"]
-    assert expected == 14 and len(visuals) == expected
-    palm_meshes = [spec.meshes[g.mesh] for g in spec.link("palm").geoms if g.mesh]
-    extent = np.ptp(np.vstack([v for v, _ in palm_meshes]), axis=0)
-    # The palm visuals (dorsum, palm, wrist) span a hand-sized box, not millimetre or km units.
-    assert np.all(extent > 0.02) and np.all(extent < 0.3), extent
-    # Link masses sum to about 0.444 kg (docs/MIA_HAND.md).
-    assert spec.total_mass == pytest.approx(0.444, abs=0.001)
+    # Link masses sum to about 0.444 kg (docs/MIA_HAND.md); the palm takes the rest of 480 g.
+    assert sum(PRENSILIA_MASSES.values()) == pytest.approx(0.444, abs=0.001)
+    for link in spec.links[1:]:
+        assert link.inertial.mass == pytest.approx(PRENSILIA_MASSES[link.name], rel=1e-9)
+    palm = spec.link("palm").inertial.mass
+    assert palm == pytest.approx(MIA_MASS_KG - 0.444 + PRENSILIA_MASSES["palm"], abs=0.001)
 
 
-@needs_reference
-def test_reference_urdf_unphysical_inertia_is_reported() -> None:
+def test_urdf_import_resolves_packages_meshes_and_mimics() -> None:
+    spec = from_urdf(TEST_URDF, balance_inertia=True)
+    assert spec.name == "pg_test_hand"
+    assert spec.motor_names == ("j_a_fle", "j_thumb_opp", "j_thumb_fle")
+    mimic = [c for c in spec.couplings if c.mechanism == "mimic"]
+    assert [(c.joint, c.mimic_of, c.motor) for c in mimic] == [("j_b_fle", "j_a_fle", "j_a_fle")]
+    assert mimic[0].gain == pytest.approx(0.8) and mimic[0].offset == pytest.approx(0.05)
+    # Limits, effort, velocity and damping as written; a motor per actuated joint.
+    a = spec.joint("j_a_fle")
+    assert a.range == pytest.approx((0.0, 1.5)) and a.effort == pytest.approx(1.2)
+    assert a.velocity == pytest.approx(3.0) and a.damping == pytest.approx(0.1)
+    assert a.axis == pytest.approx((1.0, 0.0, 0.0))  # "2 0 0", normalised
+    assert spec.joint("j_thumb_opp").axis == pytest.approx((0.0, 1.0, 0.0))
+    assert spec.joint("j_thumb_fle").axis == pytest.approx((1.0, 0.0, 0.0))  # URDF's default x
+    assert spec.joint("j_thumb_fle").damping == pytest.approx(0.0)  # no <dynamics>
+    assert spec.motor("j_thumb_opp").range == pytest.approx((-0.6, 0.0))
+    assert spec.motor("j_thumb_fle").max_speed == pytest.approx(1.6)
+    # The fixed frame stays a jointless link; tips come from the collision_<finger>_tip spheres.
+    assert spec.link("thumb_sensor").joint is None
+    assert spec.link("thumb_sensor").parent == "thumb_base"
+    assert {t.name: t.link for t in spec.tip_sites} == {
+        "a_tip": "digit_a",
+        "b_tip": "digit_b",
+        "thumb_tip": "thumb_fle",
+    }
+    # Visuals: package:// STL (scaled from mm), a relative OBJ path, a package:// STL twice
+    # (once scaled), and a primitive box.
+    visuals = {g.name: g for link in spec.links for g in link.geoms if g.role == "visual"}
+    assert sorted(visuals) == [
+        "digit_a_visual_0",
+        "digit_b_visual_0",
+        "palm_visual_0",
+        "palm_visual_1",
+        "thumb_fle_visual_0",
+    ]
+    assert visuals["palm_visual_1"].kind == "box"
+    assert visuals["palm_visual_1"].size == pytest.approx((0.025, 0.005, 0.015))  # half extents
+    extent = {n: np.ptp(spec.meshes[n][0], axis=0) for n in spec.meshes}
+    np.testing.assert_allclose(extent["palm_visual_0"], [0.08, 0.1, 0.03], atol=1e-9)
+    np.testing.assert_allclose(extent["digit_a_visual_0"], [0.014, 0.04, 0.014], atol=1e-9)
+    np.testing.assert_allclose(extent["digit_b_visual_0"], [0.014, 0.04, 0.014], atol=1e-9)
+    np.testing.assert_allclose(extent["thumb_fle_visual_0"], [0.014, 0.044, 0.014], atol=1e-9)
+    # Collision primitives in MJCF half sizes: a 40 mm cylinder of radius 7 mm, a 80 x 100 x 30
+    # mm box.
+    cylinder = spec.link("digit_a").geoms[0]
+    assert cylinder.kind == "cylinder" and cylinder.size == pytest.approx((0.007, 0.02))
+    box = spec.link("palm").geoms[0]
+    assert box.kind == "box" and box.size == pytest.approx((0.04, 0.05, 0.015))
+    assert spec.total_mass == pytest.approx(0.382, abs=1e-9)
+    # The palm's inertia is given in a frame turned 0.3 rad about z: rotated into the link frame.
+    ixx, iyy, izz, ixy, ixz, iyz = spec.link("palm").inertial.inertia
+    c, s = np.cos(0.3), np.sin(0.3)
+    assert ixx == pytest.approx(3e-4 * c * c + 2e-4 * s * s, rel=1e-9)
+    assert iyy == pytest.approx(3e-4 * s * s + 2e-4 * c * c, rel=1e-9)
+    assert ixy == pytest.approx((3e-4 - 2e-4) * c * s, rel=1e-9)
+    assert (izz, ixz, iyz) == pytest.approx((4e-4, 0.0, 0.0), abs=1e-15)
+    assert spec.link("palm").inertial.com == pytest.approx((0.0, 0.05, -0.005))
+
+
+def test_urdf_import_forward_kinematics_matches_the_urdf_figures() -> None:
+    """The imported model's tips against the test's own URDF kinematics (origins, rpy, axes,
+    fixed frames, the mimic joint's multiplier and offset)."""
+    spec = from_urdf(TEST_URDF, balance_inertia=True)
+    model, data = compiled(spec)
+    rng = np.random.default_rng(21)
+    for _ in range(20):
+        angles = random_joint_angles(spec, rng)
+        assert angles["j_b_fle"] == pytest.approx(0.8 * angles["j_a_fle"] + 0.05)
+        set_joints(model, data, angles)
+        expected = forward_kinematics(TEST_HAND_TREE, TEST_HAND_TIPS, angles)
+        ours = sites_in_root(model, data, spec, TEST_HAND_TIPS)
+        for tip in TEST_HAND_TIPS:
+            np.testing.assert_allclose(ours[tip], expected[tip], atol=1e-9, err_msg=tip)
+
+
+def test_urdf_import_finds_packages_in_given_folders(tmp_path: Path) -> None:
+    """``package_dirs`` may name the parent of package folders (a workspace's ``src``)."""
+    workspace = tmp_path / "ws" / "src"
+    shutil.copytree(TEST_PACKAGE, workspace / "pg_test_hand")
+    elsewhere = tmp_path / "elsewhere"
+    (elsewhere / "urdf").mkdir(parents=True)
+    (elsewhere / "meshes").mkdir()
+    shutil.copy(TEST_URDF, elsewhere / "urdf" / "hand.urdf")
+    shutil.copy(TEST_PACKAGE / "meshes" / "digit.obj", elsewhere / "meshes" / "digit.obj")
+    with pytest.raises(ModelError, match=re.escape("ROS package 'pg_test_hand' not found")):
+        from_urdf(elsewhere / "urdf" / "hand.urdf", balance_inertia=True)
+    spec = from_urdf(
+        elsewhere / "urdf" / "hand.urdf", package_dirs=[workspace], balance_inertia=True
+    )
+    assert len(spec.meshes) == 4
+
+
+def test_urdf_unphysical_inertia_is_reported() -> None:
     with pytest.raises(
         ModelError,
-        match=r"link 'index_fle' has an unphysical inertia.*"
-        r"balance_inertia=True",
+        match=re.escape(
+            "URDF link 'digit_b' has an unphysical inertia (principal moments "
+            "[5e-07, 2e-06, 3e-06] break the triangle inequality); pass balance_inertia=True "
+            "to raise the smaller moments"
+        ),
     ):
-        from_urdf(REFERENCE_URDF)
+        from_urdf(TEST_URDF)
+    # Repaired: the smaller moments rise by half the deficit (0.25e-6 each, plus 1e-10).
+    repaired = from_urdf(TEST_URDF, balance_inertia=True).link("digit_b").inertial.inertia
+    assert repaired[:3] == pytest.approx((3e-6, 0.75e-6 + 1e-10, 2.25e-6 + 1e-10), rel=1e-9)
 
 
 def test_from_urdf_bad_inputs(tmp_path: Path) -> None:
@@ -204,6 +466,19 @@ def test_from_urdf_bad_inputs(tmp_path: Path) -> None:
     )
     with pytest.raises(ModelError, match="ROS package 'nowhere_pkg' not found"):
         from_urdf(mesh)
+    zero_axis = tmp_path / "zero_axis.urdf"
+    zero_axis.write_text(
+        f"<robot name='r'><link name='a'>{inertial}</link><link name='b'>{inertial}</link>"
+        "<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 0'/>"
+        "<limit lower='0' upper='1' effort='1' velocity='1'/></joint></robot>"
+    )
+    with pytest.raises(
+        ModelError,
+        match=re.escape(
+            "URDF joint 'j' has axis [0.0, 0.0, 0.0]; expected three finite numbers, not all zero"
+        ),
+    ):
+        from_urdf(zero_axis)
 
 
 # --------------------------------------------------------------------------- datasheet physics

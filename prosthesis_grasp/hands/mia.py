@@ -26,6 +26,7 @@ from prosthesis_grasp.hands.spec import (
     Coupling,
     GeomSpec,
     HandSpec,
+    Inertia6,
     Inertial,
     JointSpec,
     LinkSpec,
@@ -451,7 +452,9 @@ def _raise_palm_mass(links: list[LinkSpec]) -> list[LinkSpec]:
     palm = links[0]
     mass = MIA_MASS_KG - others
     scale = mass / palm.inertial.mass
-    inertial = Inertial(mass, palm.inertial.com, tuple(scale * i for i in palm.inertial.inertia))
+    ixx, iyy, izz, ixy, ixz, iyz = (scale * i for i in palm.inertial.inertia)
+    scaled: Inertia6 = (ixx, iyy, izz, ixy, ixz, iyz)
+    inertial = Inertial(mass, palm.inertial.com, scaled)
     return [LinkSpec(palm.name, None, palm.pose, None, inertial, palm.geoms), *links[1:]]
 
 

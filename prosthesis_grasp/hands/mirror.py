@@ -14,6 +14,7 @@ they are under ``M R M``.
 from __future__ import annotations
 
 import dataclasses
+from typing import Literal
 
 import numpy as np
 
@@ -33,9 +34,8 @@ def mirror_pose(pose: Pose) -> Pose:
 def _mirror_inertial(inertial: Inertial) -> Inertial:
     ixx, iyy, izz, ixy, ixz, iyz = inertial.inertia
     # M I M flips the signs of the products that involve x once.
-    return Inertial(
-        inertial.mass, tuple(_M @ np.asarray(inertial.com)), (ixx, iyy, izz, -ixy, -ixz, iyz)
-    )
+    cx, cy, cz = (float(c) for c in _M @ np.asarray(inertial.com))
+    return Inertial(inertial.mass, (cx, cy, cz), (ixx, iyy, izz, -ixy, -ixz, iyz))
 
 
 def _mirror_geom(geom: GeomSpec) -> GeomSpec:
@@ -45,8 +45,9 @@ def _mirror_geom(geom: GeomSpec) -> GeomSpec:
 def _mirror_link(link: LinkSpec) -> LinkSpec:
     joint = link.joint
     if joint is not None:
-        axis = -(_M @ np.asarray(joint.axis))
-        joint = dataclasses.replace(joint, axis=tuple(float(a) + 0.0 for a in axis))
+        # ``+ 0.0`` turns -0.0 into 0.0, so mirrored models print the same as written ones.
+        ax, ay, az = (float(a) + 0.0 for a in -(_M @ np.asarray(joint.axis)))
+        joint = dataclasses.replace(joint, axis=(ax, ay, az))
     return LinkSpec(
         link.name,
         link.parent,
@@ -64,7 +65,7 @@ def mirror_hand(spec: HandSpec, *, name: str) -> HandSpec:
         spec: the hand to mirror.
         name: the mirrored hand's model name.
     """
-    side = "left" if spec.side == "right" else "right"
+    side: Literal["right", "left"] = "left" if spec.side == "right" else "right"
     turn_z = Pose(quat=(0.0, 0.0, 0.0, 1.0))
     grasp = spec.grasp_site
     return dataclasses.replace(

@@ -26,8 +26,11 @@ from prosthesis_grasp.transforms import Pose
 
 __all__ = [
     "Coupling",
+    "GeomKind",
+    "GeomRole",
     "GeomSpec",
     "HandSpec",
+    "Inertia6",
     "Inertial",
     "JointSpec",
     "LinkSpec",
@@ -37,6 +40,12 @@ __all__ = [
 ]
 
 GeomKind = Literal["box", "sphere", "cylinder", "capsule", "mesh"]
+
+#: Inertia tensor entries ``(ixx, iyy, izz, ixy, ixz, iyz)`` in kg m^2.
+Inertia6 = tuple[float, float, float, float, float, float]
+
+#: What a geom is for: ``collision`` (makes contacts) or ``visual`` (drawn only).
+GeomRole = Literal["collision", "visual"]
 GEOM_KINDS: tuple[str, ...] = ("box", "sphere", "cylinder", "capsule", "mesh")
 
 
@@ -54,7 +63,7 @@ class Inertial:
 
     mass: float
     com: tuple[float, float, float]
-    inertia: tuple[float, float, float, float, float, float]
+    inertia: Inertia6
 
     def __post_init__(self) -> None:
         check_positive("link mass", self.mass, unit="kg")
@@ -82,7 +91,7 @@ class GeomSpec:
     size: tuple[float, ...]
     pose: Pose = field(default_factory=Pose)
     mesh: str | None = None
-    role: Literal["collision", "visual"] = "collision"
+    role: GeomRole = "collision"
     rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
 
     def __post_init__(self) -> None:

@@ -18,6 +18,7 @@ from prosthesis_grasp.hands.spec import (
     Coupling,
     GeomSpec,
     HandSpec,
+    Inertia6,
     Inertial,
     JointSpec,
     LinkSpec,
@@ -38,7 +39,7 @@ _THUMB_LENGTH = 0.06  # m, assumed
 _EFFORT = 2.0  # N m per driven joint, assumed (about 30 N at the fingertip)
 
 
-def _box_inertia(mass: float, size: tuple[float, float, float]) -> tuple[float, ...]:
+def _box_inertia(mass: float, size: tuple[float, float, float]) -> Inertia6:
     x, y, z = (2 * s for s in size)
     return (
         mass * (y * y + z * z) / 12,
@@ -50,7 +51,7 @@ def _box_inertia(mass: float, size: tuple[float, float, float]) -> tuple[float, 
     )
 
 
-def _rod_inertia(mass: float, length: float, radius: float) -> tuple[float, ...]:
+def _rod_inertia(mass: float, length: float, radius: float) -> Inertia6:
     # A solid rod along its local y axis, about its centre.
     axial = 0.5 * mass * radius**2
     transverse = mass * (3 * radius**2 + length**2) / 12

@@ -24,8 +24,10 @@ from prosthesis_grasp._checks import check_choice
 from prosthesis_grasp.errors import MeshError, ModelError
 from prosthesis_grasp.hands.spec import (
     Coupling,
+    GeomRole,
     GeomSpec,
     HandSpec,
+    Inertia6,
     Inertial,
     JointSpec,
     LinkSpec,
@@ -105,9 +107,10 @@ def balance_inertia(
 def _inertial(link: ET.Element, fix_inertia: bool) -> Inertial:
     name = link.get("name")
     element = link.find("inertial")
-    if element is None or element.find("mass") is None:
+    mass_el = None if element is None else element.find("mass")
+    if element is None or mass_el is None:
         raise ModelError(f"URDF link {name!r} has no <inertial> mass; MuJoCo needs one per body")
-    mass = float(element.find("mass").get("value", "nan"))  # type: ignore[union-attr]
+    mass = float(mass_el.get("value", "nan"))
     pose = _origin(element)
     i = element.find("inertia")
     if i is None:
@@ -121,7 +124,7 @@ def _inertial(link: ET.Element, fix_inertia: bool) -> Inertial:
         ]
     )
     rotated = pose.rotation @ local @ pose.rotation.T
-    tensor = (
+    tensor: Inertia6 = (
         rotated[0, 0],
         rotated[1, 1],
         rotated[2, 2],
@@ -138,7 +141,8 @@ def _inertial(link: ET.Element, fix_inertia: bool) -> Inertial:
                 "to raise the smaller moments"
             )
         tensor = balance_inertia(tensor)
-    return Inertial(mass, tuple(pose.pos), tensor)  # type: ignore[arg-type]
+    cx, cy, cz = (float(c) for c in pose.pos)
+    return Inertial(mass, (cx, cy, cz), tensor)
 
 
 def _load_mesh(path: Path, scale: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -162,7 +166,9 @@ def _geoms(
 ) -> list[GeomSpec]:
     link_name = str(link.get("name"))
     geoms: list[GeomSpec] = []
-    for role, tag in (("collision", "collision"), ("visual", "visual")):
+    roles: tuple[GeomRole, ...] = ("collision", "visual")
+    for role in roles:
+        tag = role
         for index, element in enumerate(link.findall(tag)):
             geometry = element.find("geometry")
             if geometry is None or len(geometry) == 0:
@@ -172,18 +178,18 @@ def _geoms(
             name = f"{link_name}_{role}_{index}"
             if shape.tag == "box":
                 size = tuple(0.5 * v for v in _floats(shape.get("size"), ()))
-                geoms.append(GeomSpec(name, "box", size, pose, role=role))  # type: ignore[arg-type]
+                geoms.append(GeomSpec(name, "box", size, pose, role=role))
             elif shape.tag == "cylinder":
                 size = (float(shape.get("radius", "nan")), 0.5 * float(shape.get("length", "nan")))
-                geoms.append(GeomSpec(name, "cylinder", size, pose, role=role))  # type: ignore[arg-type]
+                geoms.append(GeomSpec(name, "cylinder", size, pose, role=role))
             elif shape.tag == "sphere":
                 geoms.append(
-                    GeomSpec(name, "sphere", (float(shape.get("radius", "nan")),), pose, role=role)  # type: ignore[arg-type]
+                    GeomSpec(name, "sphere", (float(shape.get("radius", "nan")),), pose, role=role)
                 )
             elif shape.tag == "mesh":
                 path = resolve_package_uri(str(shape.get("filename")), urdf_path, package_dirs)
                 meshes[name] = _load_mesh(path, _floats(shape.get("scale"), (1.0, 1.0, 1.0)))
-                geoms.append(GeomSpec(name, "mesh", (), pose, mesh=name, role=role))  # type: ignore[arg-type]
+                geoms.append(GeomSpec(name, "mesh", (), pose, mesh=name, role=role))
             else:
                 raise ModelError(
                     f"URDF link {link_name!r}: geometry <{shape.tag}> is not supported; "
@@ -286,7 +292,10 @@ def from_urdf(
         pose = Pose()
         parent_name = None
         if joint_el is not None:
-            parent_name = str(joint_el.find("parent").get("link"))  # type: ignore[union-attr]
+            # Every joint's <parent> was checked to exist while the tree was built.
+            parent_el = joint_el.find("parent")
+            assert parent_el is not None
+            parent_name = str(parent_el.get("link"))
             pose = _origin(joint_el)
             if joint_el.get("type") in _HINGE_TYPES:
                 jname = str(joint_el.get("name"))
@@ -302,10 +311,15 @@ def from_urdf(
                 axis_el = joint_el.find("axis")
                 # URDF's default axis is x.
                 axis = np.array(_floats(None if axis_el is None else axis_el.get("xyz"), (1, 0, 0)))
-                axis = axis / np.linalg.norm(axis)
+                if axis.shape != (3,) or not np.all(np.isfinite(axis)) or not axis.any():
+                    raise ModelError(
+                        f"URDF joint {jname!r} has axis {axis.tolist()}; expected three finite "
+                        "numbers, not all zero"
+                    )
+                ax, ay, az = (float(a) for a in axis / np.linalg.norm(axis))
                 joint_spec = JointSpec(
-                    jname, tuple(axis), (low, high), damping, armature, effort, velocity
-                )  # type: ignore[arg-type]
+                    jname, (ax, ay, az), (low, high), damping, armature, effort, velocity
+                )
                 mimic = joint_el.find("mimic")
                 if mimic is not None:
                     mimic_pending.append((jname, mimic))

@@ -8,7 +8,7 @@ the value given and what is accepted.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,7 +41,7 @@ def as_array(
         ConfigError: the value is not numeric, has the wrong shape, or is not finite.
     """
     try:
-        array = np.array(value, dtype=dtype, copy=True)
+        array: NDArray[Any] = np.array(value, dtype=dtype, copy=True)
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{name} must be numeric; got {value!r}") from exc
     if shape is not None:
@@ -57,13 +57,21 @@ def as_array(
     return array
 
 
+def _as_float(name: str, value: Any) -> float:
+    """``float(value)``, or a ConfigError naming the value when it is not a number."""
+    try:
+        return float(value)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{name} must be a number; got {value!r}") from exc
+
+
 def check_range(name: str, value: float, low: float, high: float, *, unit: str = "") -> float:
     """Return ``value`` as a float after checking ``low <= value <= high``.
 
     Raises:
-        ConfigError: the value is not finite or lies outside the closed range.
+        ConfigError: the value is not a number, not finite, or lies outside the closed range.
     """
-    value = float(value)
+    value = _as_float(name, value)
     suffix = f" {unit}" if unit else ""
     if not np.isfinite(value) or not low <= value <= high:
         raise ConfigError(f"{name} must lie in [{low:g}, {high:g}]{suffix}; got {value!r}{suffix}")
@@ -74,9 +82,10 @@ def check_positive(name: str, value: float, *, unit: str = "", allow_zero: bool 
     """Return ``value`` as a float after checking that it is finite and positive.
 
     Raises:
-        ConfigError: the value is not finite, or negative (or zero unless ``allow_zero``).
+        ConfigError: the value is not a number, not finite, or negative (or zero unless
+            ``allow_zero``).
     """
-    value = float(value)
+    value = _as_float(name, value)
     suffix = f" {unit}" if unit else ""
     ok = np.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
     if not ok:

@@ -4,6 +4,10 @@ outcomes, the EMG trigger's gating and bad inputs."""
 from __future__ import annotations
 
 import pickle
+import re
+import warnings
+from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import mujoco
@@ -13,6 +17,7 @@ import pytest
 import prosthesis_grasp
 from prosthesis_grasp.emg import TriggerState
 from prosthesis_grasp.envs import OUTCOMES, MiaGraspEnv, make_env
+from prosthesis_grasp.envs import mia_grasp as mia_grasp_module
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 from prosthesis_grasp.policies.baselines import make_baseline
 
@@ -100,6 +105,84 @@ def test_render_modes_headless(mode: str) -> None:
     environment.close()
 
 
+def test_render_fps_follows_the_control_rate() -> None:
+    environment = make_env("mia_grasp", objects=["can_00"], control_hz=25.0)
+    assert environment.metadata["render_fps"] == pytest.approx(25.0)
+    assert environment.unwrapped.metadata["render_fps"] == pytest.approx(25.0)
+    assert MiaGraspEnv.metadata["render_fps"] == pytest.approx(20.0)  # the default rate
+    environment.close()
+
+
+class _FakeViewer:
+    """Stands in for MuJoCo's passive viewer, which needs a display."""
+
+    def __init__(self, model: Any, data: Any) -> None:
+        self.model, self.syncs, self.closed = model, 0, False
+
+    def sync(self) -> None:
+        self.syncs += 1
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_human_mode_renders_in_reset_and_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    viewers: list[_FakeViewer] = []
+
+    def open_viewer(model: Any, data: Any) -> _FakeViewer:
+        viewers.append(_FakeViewer(model, data))
+        return viewers[-1]
+
+    monkeypatch.setattr(mia_grasp_module, "_open_viewer", open_viewer)
+    environment = MiaGraspEnv(objects=["can_00", "can_01"], render_mode="human")
+    environment.reset(seed=0, options={"object": "can_00", "scale": 1.0})
+    assert len(viewers) == 1 and viewers[0].syncs == 1
+    assert viewers[0].model is environment.model
+    for _ in range(3):
+        environment.step(np.zeros(3, dtype=np.float32))
+    assert viewers[0].syncs == 4
+    assert environment.render() is None and viewers[0].syncs == 5
+    # Another object's scene is another model: the viewer is reopened on it.
+    environment.reset(seed=1, options={"object": "can_01", "scale": 1.0})
+    assert viewers[0].closed and len(viewers) == 2 and viewers[1].syncs == 1
+    environment.close()
+    assert viewers[1].closed
+
+
+def test_human_mode_without_a_display_is_a_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    environment = MiaGraspEnv(objects=["can_00"], render_mode="human")
+    with pytest.raises(
+        ConfigError,
+        match=re.escape("render_mode 'human' needs a display for MuJoCo's viewer and none can be")
+        + r" opened \(.+\); on a headless machine use render_mode 'rgb_array' or 'depth_array'",
+    ):
+        environment.reset(seed=0)
+    with pytest.raises(ConfigError, match=re.escape("step() after a reset() that raised")):
+        environment.step(np.zeros(3, dtype=np.float32))
+    environment.close()
+
+
+def test_record_episode_writes_gif_frames_at_the_frame_rate(tmp_path: Path) -> None:
+    from PIL import Image
+
+    from prosthesis_grasp.envs.wrappers import RecordEpisode
+
+    recorder = RecordEpisode(MiaGraspEnv(objects=["can_00"]))
+    recorder.reset(seed=0)
+    recorder.step(np.zeros(3, dtype=np.float32))
+    path = recorder.save(tmp_path / "episode.gif", fps=20.0)
+    recorder.close()
+    with Image.open(path) as gif:
+        assert gif.n_frames == 2
+        durations = []
+        for frame in range(gif.n_frames):
+            gif.seek(frame)
+            durations.append(gif.info["duration"])
+    assert durations == pytest.approx([50.0, 50.0])  # ms per frame at 20 fps
+
+
 def test_human_render_mode_is_accepted_and_bad_mode_rejected() -> None:
     assert "human" in MiaGraspEnv.metadata["render_modes"]
     with pytest.raises(
@@ -121,10 +204,36 @@ def test_bad_actions_raise_clear_errors(env: gym.Env) -> None:
     env.reset(seed=0)
     with pytest.raises(ConfigError, match=r"action must be finite; got \[0.0, nan, 0.0\]"):
         env.step(np.array([0.0, np.nan, 0.0], dtype=np.float32))
+    with pytest.raises(ConfigError, match=r"action must be finite; got \[inf, 0.0, 0.0\]"):
+        env.step([np.inf, 0.0, 0.0])
     with pytest.raises(ConfigError, match=r"action must have shape \(3,\); got shape \(2,\)"):
         env.step(np.zeros(2, dtype=np.float32))
-    with pytest.raises(ConfigError, match=r"action must lie in \[-1, 1\]; got \[0.0, 2.0, 0.0\]"):
-        env.step(np.array([0.0, 2.0, 0.0], dtype=np.float32))
+
+
+def test_out_of_range_actions_are_clipped_with_one_warning() -> None:
+    clipped = MiaGraspEnv(objects=["can_00"])
+    nominal = MiaGraspEnv(objects=["can_00"])
+    clipped.reset(seed=0)
+    nominal.reset(seed=0)
+    with pytest.warns(
+        UserWarning,
+        match=re.escape(
+            "action [0.0, 2.0, -3.0] lies outside the action space [-1, 1]; clipped to "
+            "[0.0, 1.0, -1.0] (warned once per environment; clip to env.action_space.low / "
+            "high to silence this)"
+        ),
+    ):
+        obs, *_ = clipped.step(np.array([0.0, 2.0, -3.0], dtype=np.float32))
+    reference, *_ = nominal.step(np.array([0.0, 1.0, -1.0], dtype=np.float32))
+    np.testing.assert_array_equal(clipped.motors.positions, nominal.motors.positions)
+    np.testing.assert_array_equal(obs["proprio"], reference["proprio"])
+    # Once per env: the next clipped actions (array or list) pass without a warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        clipped.step(np.array([5.0, 0.0, 0.0], dtype=np.float32))
+        clipped.step([0.0, -1.5, 0.0])
+    clipped.close()
+    nominal.close()
 
 
 def test_bad_arguments_raise_clear_errors() -> None:
@@ -138,6 +247,82 @@ def test_bad_arguments_raise_clear_errors() -> None:
         MiaGraspEnv(control_hz=1.0)
     with pytest.raises(UnknownNameError, match="no object 'teapot'"):
         MiaGraspEnv(objects=["teapot"])
+
+
+def test_objects_takes_one_name_as_a_one_object_list() -> None:
+    environment = MiaGraspEnv(objects="bottle_00")
+    assert environment.object_names == ("bottle_00",)
+    _, info = environment.reset(seed=0)
+    assert info["object"] == "bottle_00"
+    environment.close()
+    with pytest.raises(
+        UnknownNameError,
+        match=re.escape("no object 'bottle_0'; objects are: ball_00, ball_01, ball_02, ball_03, "),
+    ):
+        MiaGraspEnv(objects="bottle_0")
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(
+            "objects must name at least one catalog object; got an empty list (give "
+            "objects=None to use the split)"
+        ),
+    ):
+        MiaGraspEnv(objects=[])
+
+
+def test_reset_options_are_checked(env: gym.Env) -> None:
+    _, info = env.reset(seed=0, options={"object": "can_02", "scale": 1.1})
+    assert info["object"] == "can_02" and info["scale"] == pytest.approx(1.1)
+    with pytest.raises(
+        UnknownNameError,
+        match=re.escape("no reset option 'objekt'; reset options are: object, scale"),
+    ):
+        env.reset(seed=0, options={"objekt": "can_02"})
+    with pytest.raises(UnknownNameError, match=re.escape("no object 'teapot'; objects are: ")):
+        env.reset(seed=0, options={"object": "teapot"})
+    with pytest.raises(
+        ConfigError, match=re.escape("reset option scale must lie in [0.5, 2]; got 3.0")
+    ):
+        env.reset(seed=0, options={"scale": 3.0})
+    with pytest.raises(
+        ConfigError, match=re.escape("reset option scale must be a number; got 'big'")
+    ):
+        env.reset(seed=0, options={"scale": "big"})
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(
+            "reset options must be a dict with keys among object, scale; got ['object']"
+        ),
+    ):
+        env.reset(seed=0, options=["object"])
+    env.reset(seed=0)  # the fixture's next user gets a fresh episode
+
+
+def test_step_after_a_reset_that_raised_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    environment = MiaGraspEnv(objects=CANS)
+    environment.reset(seed=0)
+    environment.step(np.zeros(3, dtype=np.float32))
+    message = (
+        "step() after a reset() that raised: the episode it began is incomplete; call reset() first"
+    )
+    with pytest.raises(UnknownNameError, match="no reset option 'objekt'"):
+        environment.reset(seed=1, options={"objekt": "can_00"})
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        environment.step(np.zeros(3, dtype=np.float32))
+
+    # A failure part-way through reset (after the object's pose changed) is refused the same way.
+    def fail(*args: Any, **kwargs: Any) -> None:
+        raise RuntimeError("no trajectory")
+
+    monkeypatch.setattr(environment, "_sample_clear_trajectory", fail)
+    with pytest.raises(RuntimeError, match="no trajectory"):
+        environment.reset(seed=2)
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        environment.step(np.zeros(3, dtype=np.float32))
+    monkeypatch.undo()
+    environment.reset(seed=2)
+    environment.step(np.zeros(3, dtype=np.float32))  # a complete reset starts a new episode
+    environment.close()
 
 
 def test_reset_reports_randomised_episode_and_step_before_reset_fails() -> None:

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+import warnings
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import mujoco
@@ -46,7 +47,7 @@ from prosthesis_grasp.transforms import (
     quat_to_matrix,
 )
 
-__all__ = ["DomainRandomization", "MiaGraspEnv"]
+__all__ = ["RESET_OPTIONS", "DomainRandomization", "MiaGraspEnv"]
 
 #: Trigger states in the observation's one-hot, in TriggerState order.
 _TRIGGER_STATES = tuple(TriggerState)
@@ -59,6 +60,8 @@ _STATE_LIMIT = 1e3
 #: the table during the approach.
 _TRAJECTORY_ATTEMPTS = 50
 _TABLE_CLEARANCE = 0.005
+#: Keys ``reset(options=...)`` accepts.
+RESET_OPTIONS = ("object", "scale")
 
 
 #: The environment's approach trajectories. Against the trajectory module's defaults: the palm
@@ -132,6 +135,37 @@ class DomainRandomization:
         return cls((1.0, 1.0), (1.0, 1.0), (1.0,), 0.0, False, 0.0, 0.0)
 
 
+def _open_viewer(model: mujoco.MjModel, data: mujoco.MjData) -> Any:
+    """MuJoCo's passive viewer on ``model`` and ``data``.
+
+    GLFW is initialised here first because MuJoCo's viewer ends the process (exit status 1,
+    "could not initialize GLFW") instead of raising when it cannot open a window.
+
+    Raises:
+        ConfigError: no display can be opened (GLFW does not initialise).
+    """
+    import mujoco.viewer
+
+    reasons: list[str] = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            import glfw
+
+            ok = bool(glfw.init())
+        except Exception as exc:  # no GLFW library, or glfw.ERROR_REPORTING = "raise"
+            ok = False
+            reasons.append(str(exc))
+    reasons[:0] = [str(w.message) for w in caught]
+    if not ok:
+        reason = "; ".join(reasons) or "glfw.init() failed"
+        raise ConfigError(
+            "render_mode 'human' needs a display for MuJoCo's viewer and none can be opened "
+            f"({reason}); on a headless machine use render_mode 'rgb_array' or 'depth_array'"
+        )
+    return mujoco.viewer.launch_passive(model, data)
+
+
 class MiaGraspEnv(gym.Env, EzPickle):
     """Grasp with a free-floating Prensilia Mia hand moved along a human-like approach.
 
@@ -146,7 +180,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
     (the thumb's side up), so that the open thumb clears the table.
 
     ## Action Space
-    ``Box(-1, 1, (3,))`` (``(6,)`` with ``wrist_correction``); values outside raise.
+    ``Box(-1, 1, (3,))`` (``(6,)`` with ``wrist_correction``); values outside are clipped to
+    it (with a warning, once per env), NaN or infinite values raise.
 
     | index | meaning | range | unit | MJCF |
     |---|---|---|---|---|
@@ -195,9 +230,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
     - v0: first release.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {
+    #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its
+    #: ``control_hz`` (one rendered frame per step). Not a ClassVar: gymnasium.Env declares
+    #: ``metadata`` an instance attribute, and __init__ sets each env's own.
+    metadata: dict[str, Any] = {  # noqa: RUF012
         "render_modes": ["rgb_array", "depth_array", "human"],
-        "render_fps": 20,
+        "render_fps": 20.0,
     }
 
     def __init__(
@@ -265,16 +303,24 @@ class MiaGraspEnv(gym.Env, EzPickle):
         check_range("observation noise", obs_noise, 0.0, 1.0)
         check_range("pre-shape limit", preshape_limit, 0.0, 1.0)
         self.render_mode = render_mode
+        self.metadata = {**type(self).metadata, "render_fps": float(control_hz)}
         self.spec_hand = get_hand(hand)
         self.catalog = catalog if catalog is not None else Catalog.load()
         if objects is not None:
-            self.object_names = tuple(self.catalog.get(n).name for n in objects)
+            # One name is a one-object list (a str is a Sequence of its letters otherwise).
+            names = (objects,) if isinstance(objects, str) else tuple(objects)
+            if not names:
+                raise ConfigError(
+                    "objects must name at least one catalog object; got an empty list "
+                    "(give objects=None to use the split)"
+                )
+            self.object_names = tuple(self.catalog.get(n).name for n in names)
         else:
             check_choice("split kind", split_kind, ("instance", "category"))
             check_choice("split", split, ("seen", "unseen"))
             self.object_names = tuple(o.name for o in self.catalog.split(split_kind, split))
-        if not self.object_names:
-            raise ConfigError(f"split {split_kind}:{split} holds no objects")
+            if not self.object_names:
+                raise ConfigError(f"split {split_kind}:{split} holds no objects")
         self.camera_spec = camera_preset(camera).with_render_size(*render_size)
         self.randomization = randomization or DomainRandomization()
         self.reward_config = reward or RewardConfig()
@@ -321,12 +367,18 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._scenes: dict[tuple[str, float], tuple[CompiledScene, PerceptionPipeline]] = {}
         self._renderer: mujoco.Renderer | None = None
         self._viewer: Any = None
+        self._viewer_model: mujoco.MjModel | None = None
+        #: Whether the last reset() completed: step() refuses to continue an episode whose
+        #: reset raised part-way (its state mixes two episodes).
+        self._episode_ready = False
+        #: Whether the out-of-range action warning has been given (once per env).
+        self._clip_warned = False
         n_motors = len(self.spec_hand.motors)
         self.action_space = spaces.Box(
             -1.0, 1.0, (n_motors + (3 if wrist_correction else 0),), dtype=np.float32
         )
         n_total = n_points + n_imagined
-        obs = {
+        obs: dict[str, spaces.Space[Any]] = {
             "points": spaces.Box(-np.inf, np.inf, (n_total, 5), dtype=np.float32),
             "proprio": spaces.Box(-1.0, 1.0, (2 * n_motors,), dtype=np.float32),
             "task": spaces.Box(-np.inf, np.inf, (2 + len(_TRIGGER_STATES),), dtype=np.float32),
@@ -387,13 +439,35 @@ class MiaGraspEnv(gym.Env, EzPickle):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, NDArray], dict[str, Any]]:
-        """Start an episode; ``options`` may name ``object`` and ``scale``."""
+        """Start an episode; ``options`` may name ``object`` (a catalog name) and ``scale``.
+
+        Raises:
+            UnknownNameError: an option other than those in :data:`RESET_OPTIONS`, or an object
+                the catalog does not hold.
+            ConfigError: ``scale`` outside [0.5, 2].
+        """
+        self._episode_ready = False
         super().reset(seed=seed)
         rng = self.np_random
-        options = options or {}
+        if options is None:
+            options = {}
+        elif not isinstance(options, Mapping):
+            raise ConfigError(
+                f"reset options must be a dict with keys among {', '.join(RESET_OPTIONS)}; "
+                f"got {options!r}"
+            )
+        for key in options:
+            check_choice("reset option", key, RESET_OPTIONS)
         rand = self.randomization
         name = options.get("object") or self.object_names[int(rng.integers(len(self.object_names)))]
-        scale = float(options.get("scale", rand.scales[int(rng.integers(len(rand.scales)))]))
+        self.catalog.get(name)  # an unknown name raises, listing the catalog's
+        # Drawn even when the options give a scale, so the episode's later draws are the same
+        # either way.
+        drawn_scale = float(rand.scales[int(rng.integers(len(rand.scales)))])
+        if options.get("scale") is None:
+            scale = drawn_scale
+        else:
+            scale = check_range("reset option scale", options["scale"], 0.5, 2.0)
         scene, pipeline = self._scene_for(name, scale)
         self._scene, self._pipeline = scene, pipeline
         model = scene.model
@@ -482,15 +556,19 @@ class MiaGraspEnv(gym.Env, EzPickle):
             "scale": scale,
             "approach_clearance": self._approach_clearance,
         }
+        if self.render_mode == "human":
+            self.render()
+        self._episode_ready = True
         return obs, info
 
     def _hand_points(self) -> NDArray[np.float64]:
         """Vertices of the open hand's visual shells in the hand root frame (m), computed once:
         what a trajectory must keep above the table."""
         if self._open_hand_points is None:
+            assert self._scene is not None and self.data is not None
             spec = self.spec_hand
-            model, data = self._scene.model, self.data  # type: ignore[union-attr]
-            root = model.body(self._scene.prefix + spec.links[0].name).id  # type: ignore[union-attr]
+            model, data = self._scene.model, self.data
+            root = model.body(self._scene.prefix + spec.links[0].name).id
             mujoco.mj_forward(model, data)  # joints at zero: the open hand, to within 0.02 rad
             r_root, p_root = data.xmat[root].reshape(3, 3), data.xpos[root]
             points = []
@@ -556,14 +634,23 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
     # ------------------------------------------------------------------------------ step
     def step(self, action: NDArray) -> tuple[dict[str, NDArray], float, bool, bool, dict[str, Any]]:
-        """Advance one control step (``1 / control_hz`` s) under a normalised action."""
+        """Advance one control step (``1 / control_hz`` s) under a normalised action.
+
+        Raises:
+            ConfigError: before the first reset(), after a reset() that raised, or an action of
+                the wrong shape or with NaN / infinite values.
+        """
         if self._scene is None or self.data is None:
             raise ConfigError("step() before reset(): call reset() first")
-        a, unit_velocity = self._checked_action(action)
+        if not self._episode_ready:
+            raise ConfigError(
+                "step() after a reset() that raised: the episode it began is incomplete; "
+                "call reset() first"
+            )
+        a = self._checked_action(action)
         rng = self.np_random
         if self.action_noise > 0.0:
             a = np.clip(a + rng.normal(0.0, 2.0 * self.action_noise, a.shape), -1.0, 1.0)
-            unit_velocity = True
         data, model = self.data, self._scene.model
         n_motors = len(self._m_low)
         velocity = a[:n_motors]
@@ -578,13 +665,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self.motors.set_position_targets(self._open)
             self.motors.step(self.control_dt)
         else:
-            # The action is already checked (and clipped after noise) to [-1, 1]: the motors
-            # skip checking it again. Velocities within the 1e-6 tolerance of the action check
-            # but beyond 1 go through the checked call, which rejects them as before.
-            if unit_velocity:
-                self.motors.advance_velocity(velocity, self.control_dt)
-            else:
-                self.motors.step_velocity(velocity, self.control_dt)
+            # The action is checked and clipped to [-1, 1] (again after noise): the motors skip
+            # checking it again.
+            self.motors.advance_velocity(velocity, self.control_dt)
             if trigger is not None and not trigger.closing_allowed:
                 span = self._preshape_span
                 limited = np.clip(self.motors.positions, -span, span)
@@ -625,34 +708,48 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self._trigger.advance(self.control_dt)
         contacts = self._contacts()
         reward, terms, outcome = self._evaluate(contacts, a)
-        terminated = outcome is not None
         obs = self._observation(contacts)
         info: dict[str, Any] = {"reward_terms": terms}
-        if terminated:
+        if outcome is not None:
             info.update(self._final_info(outcome))
-        return obs, reward, terminated, False, info
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, outcome is not None, False, info
 
-    def _checked_action(self, action: NDArray) -> tuple[NDArray[np.float64], bool]:
-        """The action as a new float64 array, checked for shape, finiteness and [-1, 1] (with
-        a 1e-6 tolerance); and whether its motor velocities lie in [-1, 1] exactly."""
+    def _checked_action(self, action: NDArray) -> NDArray[np.float64]:
+        """The action as a new float64 array, checked for shape and finiteness and clipped to
+        the action space [-1, 1] (as SB3 clips a policy's actions; the first clipped action of
+        an env is warned about)."""
         shape = self.action_space.shape
-        n_motors = len(self._m_low)
         if type(action) is np.ndarray and action.dtype.kind == "f" and action.shape == shape:
             # The common case (a float array of the right shape): the same float64 copy as
-            # as_array without its generic conversion, and the range test on Python floats (3
-            # or 6 of them) instead of three numpy calls. Measured: 9 -> 3 us per step.
+            # as_array without its generic conversion, and the tests on Python floats (3 or 6
+            # of them), 3 us per step against 9 us for the numpy calls.
             a = action.astype(np.float64)
             values = a.tolist()
             if all(math.isfinite(v) for v in values):
-                magnitudes = [abs(v) for v in values]
-                if max(magnitudes) > 1.0 + 1e-6:
-                    raise ConfigError(f"action must lie in [-1, 1]; got {values}")
-                return a, max(magnitudes[:n_motors]) <= 1.0
+                if max(abs(v) for v in values) <= 1.0:
+                    return a
+                return self._clipped(a)
         # Anything else (lists, wrong shapes, non-finite values): as_array words the error.
         a = as_array("action", action, shape)
-        if np.any(np.abs(a) > 1.0 + 1e-6):
-            raise ConfigError(f"action must lie in [-1, 1]; got {a.tolist()}")
-        return a, bool(np.all(np.abs(a[:n_motors]) <= 1.0))
+        if np.any(np.abs(a) > 1.0):
+            return self._clipped(a)
+        return a
+
+    def _clipped(self, action: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``action`` clipped to [-1, 1], warning the first time an env clips one."""
+        clipped = action.clip(-1.0, 1.0)
+        if not self._clip_warned:
+            self._clip_warned = True
+            warnings.warn(
+                f"action {action.tolist()} lies outside the action space [-1, 1]; clipped to "
+                f"{clipped.tolist()} (warned once per environment; clip to "
+                "env.action_space.low / high to silence this)",
+                UserWarning,
+                stacklevel=4,  # the caller of step()
+            )
+        return clipped
 
     def _substep_fractions(self, timestep: float) -> tuple[int, NDArray[np.float64]]:
         """The substep count and the interpolation fractions ``(k + 1) / n`` as a column,
@@ -940,7 +1037,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
     def render(self) -> NDArray | None:
         """``rgb_array``: the scene camera (480 x 640 x 3); ``depth_array``: the wrist depth
-        image (m); ``human``: MuJoCo's viewer (needs a display)."""
+        image (m); ``human``: MuJoCo's passive viewer, which reset() and step() update
+        themselves (Gymnasium's convention; needs a display).
+
+        Raises:
+            ConfigError: before reset(), or ``human`` where no display can be opened.
+        """
         if self._scene is None or self.data is None:
             raise ConfigError("render() before reset(): call reset() first")
         if self.render_mode == "rgb_array":
@@ -948,12 +1050,15 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if self.render_mode == "depth_array":
             return self._pipeline.render_depth(self.data).astype(np.float32)
         if self.render_mode == "human":
-            import mujoco.viewer
-
+            model = self._scene.model
+            if self._viewer is not None and self._viewer_model is not model:
+                # A viewer shows one model: a reset onto another object's scene reopens it.
+                self._viewer.close()
+                self._viewer = None
             if self._viewer is None:
-                self._viewer = mujoco.viewer.launch_passive(self._scene.model, self.data)
+                self._viewer = _open_viewer(model, self.data)
+                self._viewer_model = model
             self._viewer.sync()
-            return None
         return None
 
     def close(self) -> None:
@@ -966,3 +1071,4 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
+            self._viewer_model = None

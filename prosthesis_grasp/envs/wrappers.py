@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+
+from prosthesis_grasp._checks import check_range
 
 __all__ = ["RecordEpisode", "depth_to_rgb"]
 
@@ -48,18 +50,21 @@ class RecordEpisode(gym.Wrapper):
         self.frames = [self._frame()]
         return obs, info
 
-    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+    def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
         result = self.env.step(action)
         self.frames.append(self._frame())
         return result
 
     def save(self, path: str | Path, fps: float = 20.0) -> Path:
-        """Write the recorded frames (a GIF by its suffix); return the path."""
+        """Write the recorded frames (a GIF by its suffix) at ``fps`` frames per second; return
+        the path."""
         import imageio.v2 as imageio
 
+        check_range("frame rate", fps, 0.1, 1000.0, unit="fps")
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         # Half size keeps a 100-frame GIF to a few MB.
-        frames = [frame[::2, ::2] for frame in self.frames]
-        imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)
+        frames: list[ArrayLike] = [frame[::2, ::2] for frame in self.frames]
+        # imageio's pillow plugin, which writes GIFs, takes each frame's duration in ms.
+        imageio.mimsave(path, frames, duration=1000.0 / fps, loop=0)
         return path

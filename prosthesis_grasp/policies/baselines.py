@@ -1,8 +1,10 @@
 """Scripted baselines for the grasp environment; the learned policy must beat them.
 
-Each baseline has SB3's ``predict(obs, deterministic=True) -> (action, None)`` and works on one
-(unbatched) observation of :class:`~prosthesis_grasp.envs.MiaGraspEnv`. They see what the policy
-sees (the fused cloud and the task vector) plus the hand spec, never the simulator's state.
+Each baseline has SB3's ``predict(observation, state=None, episode_start=None,
+deterministic=False) -> (action, None)`` (the scripted ones are deterministic either way) and
+works on one (unbatched) observation of :class:`~prosthesis_grasp.envs.MiaGraspEnv`. They see
+what the policy sees (the fused cloud and the task vector) plus the hand spec, never the
+simulator's state.
 
 - :class:`RuleBasedBaseline`, after Dosen et al. and Castro et al. (seed 004 2.3.3.2-3): segment
   the object from the observed cloud (points far from the imagined hand), fit its size and shape
@@ -29,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_choice, check_range
+from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.hands import HandSpec
 
 __all__ = [
@@ -64,7 +67,13 @@ class _Scripted:
         base = _unwrapped(env)
         self.spec: HandSpec = base.spec_hand
         self.dt = float(base.control_dt)
-        self.n_actions = int(env.action_space.shape[0])
+        shape = env.action_space.shape
+        if shape is None or len(shape) != 1:
+            raise ConfigError(
+                f"a scripted baseline needs a flat Box action space (motor velocities); got "
+                f"{env.action_space}"
+            )
+        self.n_actions = int(shape[0])
         self.low = np.array([m.range[0] for m in self.spec.motors])
         self.high = np.array([m.range[1] for m in self.spec.motors])
         self.speed = np.array([m.max_speed for m in self.spec.motors])
@@ -136,11 +145,18 @@ class CloseAtGoalBaseline(_Scripted):
         self.target = self.full_closure(preset)
         self.open = np.zeros(len(self.low))
 
-    def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
-        self._new_episode(obs)
-        if float(obs["task"][1]) <= 0.0:
-            return self._close(obs, self.target), None
-        return self._towards(obs, self.open), None
+    def predict(
+        self,
+        observation: dict[str, NDArray],
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[NDArray, None]:
+        """The action for one observation, and ``None`` for the (absent) recurrent state."""
+        self._new_episode(observation)
+        if float(observation["task"][1]) <= 0.0:
+            return self._close(observation, self.target), None
+        return self._towards(observation, self.open), None
 
 
 class RandomBaseline:
@@ -150,7 +166,14 @@ class RandomBaseline:
         self.shape = env.action_space.shape
         self.rng = np.random.default_rng(seed)
 
-    def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
+    def predict(
+        self,
+        observation: dict[str, NDArray],
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[NDArray, None]:
+        """The action for one observation, and ``None`` for the (absent) recurrent state."""
         return self.rng.uniform(-1.0, 1.0, self.shape).astype(np.float32), None
 
 
@@ -206,21 +229,28 @@ class RuleBasedBaseline(_Scripted):
         gap = np.min(np.linalg.norm(observed[:, None, :] - imagined[None, :, :], axis=2), axis=1)
         return observed[gap > HAND_MARGIN]
 
-    def predict(self, obs: dict[str, NDArray], deterministic: bool = True) -> tuple[NDArray, None]:
-        if self._new_episode(obs):
+    def predict(
+        self,
+        observation: dict[str, NDArray],
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[NDArray, None]:
+        """The action for one observation, and ``None`` for the (absent) recurrent state."""
+        if self._new_episode(observation):
             self.closing = None
         if self.closing is None:
-            points = self.object_points(obs)
+            points = self.object_points(observation)
             near = bool(len(points)) and (
                 float(np.min(np.linalg.norm(points - self.grasp_site, axis=1))) < self.reach
             )
             if len(points) >= MIN_OBJECT_POINTS:
                 self.preset = self.classify(points)
-            if near or float(obs["task"][1]) <= 0.0:
+            if near or float(observation["task"][1]) <= 0.0:
                 self.closing = self.full_closure(self.preset)
         if self.closing is not None:
-            return self._close(obs, self.closing), None
-        return self._towards(obs, np.zeros(len(self.low))), None
+            return self._close(observation, self.closing), None
+        return self._towards(observation, np.zeros(len(self.low))), None
 
 
 #: Baselines by name: each a callable ``(env) -> baseline``.

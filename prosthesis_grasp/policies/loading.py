@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
-import pickle
 import re
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from prosthesis_grasp.errors import DataFormatError, ProsthesisGraspError
+from prosthesis_grasp.errors import ConfigError, ModelError, ProsthesisGraspError
+
+if TYPE_CHECKING:
+    import gymnasium as gym
+
+    from prosthesis_grasp.training.config import TrainConfig
 
 __all__ = [
     "MODEL_FILE",
@@ -29,6 +34,10 @@ NORM_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
 
 _CHECKPOINT = re.compile(r"^(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip$")
+#: What to do about an observation of the wrong shape, in every such message.
+_MAKE_ENV_HINT = (
+    "build the env with policy.make_env(), which uses the env settings saved with the policy"
+)
 
 
 class PolicyNotFoundError(ProsthesisGraspError, FileNotFoundError):
@@ -44,22 +53,120 @@ class LoadedPolicy:
             observation statistics are applied.
         config_file: the run's ``config.yaml`` (``None`` when there is none).
         source: the model file.
+        name: a short label: ``shipped``, the run folder's name, or the checkpoint's file name.
     """
 
     def __init__(
-        self, model: Any, normalizer: Any | None, config_file: Path | None, source: Path
+        self,
+        model: Any,
+        normalizer: Any | None,
+        config_file: Path | None,
+        source: Path,
+        name: str | None = None,
     ) -> None:
         self.model = model
         self.normalizer = normalizer
         self.config_file = config_file
         self.source = source
+        if name is None:
+            name = source.parent.name if source.name == MODEL_FILE else source.stem
+        self.name = name
+        self._config: TrainConfig | None = None
 
     @property
-    def name(self) -> str:
-        """A short label: the run folder's name (or the checkpoint's file name)."""
-        if self.source.name == MODEL_FILE:
-            return self.source.parent.name
-        return self.source.stem
+    def observation_space(self) -> Any:
+        """The observation space the policy was trained on (a ``gymnasium.spaces.Dict``)."""
+        return self.model.observation_space
+
+    @property
+    def config(self) -> TrainConfig:
+        """The training config saved with the policy (read once).
+
+        Raises:
+            ConfigError: no ``config.yaml`` was saved with the policy, or it is not valid.
+        """
+        if self._config is None:
+            if self.config_file is None:
+                raise ConfigError(
+                    f"policy {str(self.source)!r} has no {CONFIG_FILE} beside it (or in its run "
+                    "directory), so the env it was trained for is unknown; load a run "
+                    "directory written by `prosthesis-grasp train`, or build the env yourself "
+                    f"with an observation of {_space_shapes(self.observation_space)}"
+                )
+            from prosthesis_grasp.training.config import load_config
+
+            self._config = load_config(self.config_file)
+        return self._config
+
+    def make_env(self, **overrides: Any) -> gym.Env:
+        """The env the policy was trained for: its saved env id and env settings, with
+        ``overrides`` replacing them (``split``, ``emg``, ``autonomy``, ``camera``, ...).
+
+        The training config's ``env_variants`` (settings used in some training workers only)
+        are not applied: this is the nominal env.
+
+        Raises:
+            ConfigError: no config saved with the policy, or ``overrides`` that change the
+                observation's shapes (``n_points``, ``n_imagined``).
+        """
+        import gymnasium as gym
+
+        from prosthesis_grasp.envs import register_envs
+
+        config = self.config
+        register_envs()
+        env = gym.make(config.env_id, **{**dict(config.env_kwargs), **overrides})
+        try:
+            self._check_space(env.observation_space, overrides)
+        except ConfigError:
+            env.close()
+            raise
+        return env
+
+    def _check_space(self, space: Any, overrides: Mapping[str, Any]) -> None:
+        expected = self.observation_space.spaces
+        given = getattr(space, "spaces", {})
+        for key, sub in expected.items():
+            if key not in given or tuple(given[key].shape) != tuple(sub.shape):
+                got = tuple(given[key].shape) if key in given else "no such key"
+                raise ConfigError(
+                    f"the env's observation {key!r} has shape {got}; policy {self.name!r} takes "
+                    f"{tuple(sub.shape)}: the overrides {dict(overrides)!r} change what the "
+                    "policy observes; leave out n_points, n_imagined and the like"
+                )
+
+    def check_observation(self, observation: Any) -> dict[str, Any]:
+        """``observation`` restricted to the policy's keys, after checking their shapes (one
+        observation or a batch of them); extra keys (``depth``, ``rgb``) are left out.
+
+        Raises:
+            ConfigError: not a dict, a key missing, or a shape other than the policy's.
+        """
+        expected = self.observation_space.spaces
+        if not isinstance(observation, Mapping):
+            raise ConfigError(
+                f"policy {self.name!r} takes a dict observation with keys "
+                f"{', '.join(expected)}; got {type(observation).__name__}"
+            )
+        missing = [key for key in expected if key not in observation]
+        if missing:
+            raise ConfigError(
+                f"observation lacks {', '.join(map(repr, missing))}; policy {self.name!r} takes "
+                f"{_space_shapes(self.observation_space)}; {_MAKE_ENV_HINT}"
+            )
+        selected: dict[str, Any] = {}
+        for key, sub in expected.items():
+            value = observation[key]
+            shape = tuple(np.shape(value))
+            want = tuple(sub.shape)
+            if shape != want and shape[1:] != want:
+                raise ConfigError(
+                    f"observation {key!r} has shape {shape}; policy {self.name!r} takes {want} "
+                    f"(or a batch (n, {', '.join(map(str, want))})): the env differs from the "
+                    f"one the policy was trained on; {_MAKE_ENV_HINT}"
+                )
+            selected[key] = value
+        return selected
 
     def normalize(self, obs: Any) -> Any:
         """Return ``obs`` with the run's observation normalisation applied (a copy)."""
@@ -68,14 +175,32 @@ class LoadedPolicy:
         return self.normalizer.normalize_obs(obs)
 
     def predict(
-        self, obs: Any, deterministic: bool = True, state: Any = None, episode_start: Any = None
-    ) -> tuple[np.ndarray, None]:
-        """Return ``(action, None)`` for one observation (or a batch), like ``PPO.predict``.
+        self,
+        observation: Any,
+        state: tuple[np.ndarray, ...] | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
+        """Return ``(action, state)`` for one observation (or a batch), as ``PPO.predict``
+        does, with the run's normalisation applied to the observation first.
 
         Actions are in the env's normalised units ([-1, 1] motor velocity fractions).
+
+        Raises:
+            ConfigError: the observation's shapes are not the policy's (see
+                :meth:`check_observation`).
         """
-        action, _ = self.model.predict(self.normalize(obs), deterministic=deterministic)
-        return action, None
+        obs = self.normalize(self.check_observation(observation))
+        action, next_state = self.model.predict(
+            obs, state=state, episode_start=episode_start, deterministic=deterministic
+        )
+        return action, next_state
+
+
+def _space_shapes(space: Any) -> str:
+    """``'points' (320, 5), 'proprio' (6,), ...`` for a Dict space."""
+    spaces = getattr(space, "spaces", {})
+    return ", ".join(f"{key!r} {tuple(sub.shape)}" for key, sub in spaces.items()) or str(space)
 
 
 def shipped_policy_dir() -> Path:
@@ -93,8 +218,8 @@ def shipped_policy_dir() -> Path:
     return SHIPPED_DIR
 
 
-def _resolve(path: Path) -> tuple[Path, Path | None, Path | None]:
-    """Return (model file, normalisation file or None, config file or None) for ``path``."""
+def _resolve(path: Path) -> tuple[Path, Path, Path | None]:
+    """Return (model file, where its normalisation file belongs, config file or None)."""
     if path.is_dir():
         model = path / MODEL_FILE
         if not model.is_file():
@@ -102,56 +227,128 @@ def _resolve(path: Path) -> tuple[Path, Path | None, Path | None]:
                 f"no policy in {str(path)!r}: it holds no {MODEL_FILE}; give a run directory "
                 "written by `prosthesis-grasp train`, or a checkpoint .zip inside its checkpoints/"
             )
-        norm_file = path / NORM_FILE
         config = path / CONFIG_FILE
-        return (
-            model,
-            norm_file if norm_file.is_file() else None,
-            config if config.is_file() else None,
-        )
+        return model, path / NORM_FILE, config if config.is_file() else None
     if path.is_file() and path.suffix == ".zip":
-        norm: Path | None = None
         match = _CHECKPOINT.match(path.name)
         if match is not None:
-            candidate = path.with_name(f"{match['prefix']}_vecnormalize_{match['steps']}_steps.pkl")
-            norm = candidate if candidate.is_file() else None
-        config = path.parent.parent / CONFIG_FILE
+            norm = path.with_name(f"{match['prefix']}_vecnormalize_{match['steps']}_steps.pkl")
+            config = path.parent.parent / CONFIG_FILE
+        else:
+            norm = path.with_name(NORM_FILE)
+            config = path.with_name(CONFIG_FILE)
         return path, norm, config if config.is_file() else None
     raise PolicyNotFoundError(
         f"no policy at {str(path)!r}; give a run directory (holding {MODEL_FILE}) or a model .zip"
     )
 
 
-def load_policy(path: str | Path | None = None) -> LoadedPolicy:
+def _load_model(model_file: Path) -> Any:
+    from stable_baselines3 import PPO
+
+    try:
+        return PPO.load(model_file, device="cpu")
+    except Exception as exc:
+        # SB3's loader fails in many ways on a file it did not write (AssertionError for a zip
+        # without its "data" entry, ValueError for a non-zip, KeyError, pickle errors): each
+        # means the same thing here.
+        raise ModelError(
+            f"cannot load {str(model_file)!r} as a stable-baselines3 PPO model "
+            f"({type(exc).__name__}: {exc}); expected a model .zip written by PPO.save (the "
+            f"{MODEL_FILE} or checkpoints/rl_model_<N>_steps.zip of `prosthesis-grasp train`)"
+        ) from exc
+
+
+def _load_normalizer(norm_file: Path, model: Any) -> Any:
+    """The VecNormalize statistics of ``norm_file`` (``VecNormalize.load``), attached to a
+    stand-in vec env with the model's spaces (the statistics need no simulator)."""
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    class _Spaces(gym.Env[Any, Any]):
+        observation_space = model.observation_space
+        action_space = model.action_space
+
+    expected = (
+        "expected the VecNormalize statistics that stable-baselines3's VecNormalize.save writes "
+        f"(the {NORM_FILE} of `prosthesis-grasp train`)"
+    )
+    try:
+        normalizer = VecNormalize.load(str(norm_file), DummyVecEnv([_Spaces]))
+    except AttributeError as exc:
+        # VecNormalize.load calls set_venv on whatever the file unpickles to.
+        held = type(exc.obj).__name__ if exc.obj is not None else "other"
+        raise ModelError(
+            f"cannot load observation normalisation {str(norm_file)!r}: it holds a {held} "
+            f"object; {expected}"
+        ) from exc
+    except AssertionError as exc:
+        raise ModelError(
+            f"observation normalisation {str(norm_file)!r} does not fit the model: its "
+            f"observation shapes differ from the model's ({_space_shapes(model.observation_space)})"
+            f"; give the statistics saved with this model"
+        ) from exc
+    except Exception as exc:
+        raise ModelError(
+            f"cannot load observation normalisation {str(norm_file)!r} "
+            f"({type(exc).__name__}: {exc}); {expected}"
+        ) from exc
+    if not isinstance(normalizer, VecNormalize):
+        raise ModelError(
+            f"cannot load observation normalisation {str(norm_file)!r}: it holds a "
+            f"{type(normalizer).__name__} object; {expected}"
+        )
+    normalizer.training = False
+    normalizer.norm_reward = False
+    return normalizer
+
+
+def _trained_unnormalised(config_file: Path | None) -> bool:
+    """Whether the config saved with a policy says its run used no VecNormalize."""
+    if config_file is None:
+        return False
+    from prosthesis_grasp.training.config import load_config
+
+    return not load_config(config_file).normalize
+
+
+def load_policy(path: str | Path | None = None, *, normalize: bool | None = None) -> LoadedPolicy:
     """Load a policy from a run directory, a model / checkpoint ``.zip``, or the shipped one.
 
     A run directory's ``vecnormalize.pkl`` (a checkpoint's ``*_vecnormalize_<N>_steps.pkl``
-    beside it) is loaded with it when present.
+    beside it) is loaded with ``VecNormalize.load``: a policy trained on normalised
+    observations gives very different actions on raw ones, so a missing file is an error
+    unless the run's config says it was not normalised (``normalize: false``).
 
     Args:
         path: the run directory or model file; ``None`` loads the shipped policy.
+        normalize: ``None`` follows the files (above); ``True`` requires the statistics;
+            ``False`` runs the policy on raw observations, the statistics not loaded.
 
     Raises:
         PolicyNotFoundError: nothing to load there (or nothing shipped yet).
-        DataFormatError: the model or the normalisation file cannot be read.
+        ModelError: the model is not an SB3 PPO model, the normalisation file does not hold
+            VecNormalize statistics of its shapes, or it is missing (see above).
     """
-    from stable_baselines3 import PPO
-
     folder = shipped_policy_dir() if path is None else Path(path)
     model_file, norm_file, config_file = _resolve(folder)
-    try:
-        model = PPO.load(model_file, device="cpu")
-    except (OSError, ValueError, KeyError, EOFError, RuntimeError) as exc:
-        raise DataFormatError(f"cannot load PPO model {str(model_file)!r}: {exc}") from exc
+    model = _load_model(model_file)
     normalizer = None
-    if norm_file is not None:
-        try:
-            with norm_file.open("rb") as handle:
-                normalizer = pickle.load(handle)
-        except (OSError, pickle.UnpicklingError, EOFError, AttributeError) as exc:
-            raise DataFormatError(
-                f"cannot read normalisation statistics {str(norm_file)!r}: {exc}"
-            ) from exc
-        normalizer.training = False
-        normalizer.norm_reward = False
-    return LoadedPolicy(model, normalizer, config_file, model_file)
+    if normalize is not False:
+        if norm_file.is_file():
+            normalizer = _load_normalizer(norm_file, model)
+        elif normalize or not _trained_unnormalised(config_file):
+            if normalize:
+                why = "normalize=True was given"
+            elif config_file is not None:
+                why = f"its {CONFIG_FILE} says the run was normalised (normalize: true)"
+            else:
+                why = f"there is no {CONFIG_FILE} saying the run was not normalised"
+            raise ModelError(
+                f"policy {str(model_file)!r} has no observation normalisation: "
+                f"{str(norm_file)!r} does not exist and {why}; a policy trained with VecNormalize "
+                "acts very differently on raw observations. Put the run's statistics there, or "
+                "pass normalize=False to run it on raw observations"
+            )
+    name = "shipped" if path is None else None
+    return LoadedPolicy(model, normalizer, config_file, model_file, name)

@@ -14,13 +14,19 @@ import yaml
 from dm_control import mjcf
 
 from prosthesis_grasp.errors import ConfigError, DataFormatError, UnknownNameError
-from prosthesis_grasp.objects.catalog import CATALOG_FILE, Catalog, generate_catalog
+from prosthesis_grasp.objects.catalog import (
+    CATALOG_FILE,
+    SHIPPED_CATALOG_DIR,
+    Catalog,
+    generate_catalog,
+)
 from prosthesis_grasp.objects.cli import register
 from prosthesis_grasp.objects.scene import compile_drop_scene, render_grid, simulate_drop
 from prosthesis_grasp.objects.spec import ContactParams
 from prosthesis_grasp.objects.splits import SplitConfig, make_splits
 
-CATALOG = Catalog.load()
+#: The shipped catalog alone (the default Catalog.load() adds the user's imports).
+CATALOG = Catalog.load(SHIPPED_CATALOG_DIR)
 
 
 def _run(argv: list[str]) -> int:
@@ -35,6 +41,11 @@ def test_shipped_catalog_covers_every_category_and_is_small() -> None:
     assert set(CATALOG.categories) >= {"bottle", "can", "mug", "cup", "bowl", "box", "ball"}
     size = sum(p.stat().st_size for p in CATALOG.root.rglob("*") if p.is_file())
     assert size < 5 * 2**20
+    # Package data, found through importlib.resources (works from a wheel).
+    assert (
+        Path(__file__).resolve().parents[1] / ("prosthesis_grasp/objects/shipped")
+        == SHIPPED_CATALOG_DIR
+    )
 
 
 def test_shipped_catalog_is_what_the_generator_makes(tmp_path: Path) -> None:
@@ -189,6 +200,21 @@ def test_drop_scene_compiles_with_table_and_free_joint() -> None:
     assert model.njnt == 1 and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
     assert model.opt.timestep == pytest.approx(0.002)
     assert data.qpos[2] == pytest.approx(0.01)
+
+
+@pytest.mark.parametrize("size", [100000, 641, 15])
+def test_render_refuses_a_tile_size_outside_the_framebuffer(
+    size: int, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from prosthesis_grasp.cli import main
+
+    # 100000 px would allocate 27.9 GiB before MuJoCo's 640 px framebuffer refused it.
+    assert main(["objects", "render", "--size", str(size), "--out", str(tmp_path / "g.png")]) == 2
+    assert (
+        "size must be an integer in [16, 640] pixels per object (the drop scene's offscreen "
+        f"framebuffer is 640 px); got {size}"
+    ) in capsys.readouterr().err
+    assert not (tmp_path / "g.png").exists()
 
 
 def test_render_grid_writes_an_image(tmp_path: Path) -> None:

@@ -68,7 +68,7 @@ class ObjectAssets:
         props = mass_properties(self.visual, self.hulls, self.mass)
         metadata = metadata_of(self.visual, props.volume)
         source = dict(self.source)
-        source["mass_properties"] = "hulls" if props.from_hulls else "visual mesh"
+        source["mass_properties"] = props.basis
         return ObjectSpec(
             name=self.name,
             category=self.category,

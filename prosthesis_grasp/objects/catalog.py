@@ -1,4 +1,4 @@
-"""The object catalog: ``objects/catalog.yaml``, its assets, splits, and atomic additions.
+"""The object catalog: the shipped objects, the user's imports, splits, and atomic additions.
 
 Layout of a catalog folder::
 
@@ -6,14 +6,29 @@ Layout of a catalog folder::
     assets/<name>/visual.obj     visual mesh, object frame, m
     assets/<name>/collision.npz  convex collision hulls (hull_NNN vertex arrays, m)
 
-:meth:`Catalog.add` is atomic: the assets are written into a temporary folder inside the
-catalog, the object's scene is compiled, and only then is the folder renamed into ``assets/``
-and ``catalog.yaml`` replaced (itself through a temporary file and ``os.replace``). On any error
-nothing new remains in the catalog.
+Two folders make the default catalog (:meth:`Catalog.load` without a folder):
+
+- the shipped catalog, package data at :data:`SHIPPED_CATALOG_DIR`
+  (``prosthesis_grasp/objects/shipped``), read-only: an installed package may not be writable;
+- the user catalog at :func:`user_catalog_dir` (``objects`` in the per-user data folder,
+  ``$PROSTHESIS_GRASP_DATA_DIR`` overrides it; see :mod:`prosthesis_grasp._paths`), which holds
+  the objects imported with ``prosthesis-grasp objects import`` and is created by the first one.
+
+The merged catalog lists the shipped objects first. Each part keeps its own splits: the shipped
+objects' seen/unseen lists do not move when a user imports an object (the shipped policy's
+evaluation stays comparable); imports are split among themselves with the same rule.
+
+:meth:`Catalog.add` is atomic and safe between processes: it holds a file lock
+(``.catalog.lock`` beside ``catalog.yaml``) for the whole read-modify-write, re-reads
+``catalog.yaml`` under the lock (so an object added meanwhile by another process is kept), writes
+the assets into a temporary folder inside the catalog, compiles the object's scene, and only then
+renames the folder into ``assets/`` and replaces ``catalog.yaml`` (through a temporary file and
+``os.replace``). On any error nothing new remains in the catalog.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import shutil
 import tempfile
@@ -24,25 +39,62 @@ from typing import Any
 
 import numpy as np
 import yaml
+from filelock import FileLock, Timeout
 
 from prosthesis_grasp._checks import check_choice
+from prosthesis_grasp._paths import resource_dir, user_data_dir
 from prosthesis_grasp.errors import ConfigError, DataFormatError
 from prosthesis_grasp.objects.assets import ObjectAssets
-from prosthesis_grasp.objects.spec import ObjectSpec
-from prosthesis_grasp.objects.splits import SplitConfig, Splits, make_splits
+from prosthesis_grasp.objects.spec import CATEGORIES, ObjectSpec
+from prosthesis_grasp.objects.splits import SplitConfig, Splits, make_splits, merge_splits
 
 __all__ = [
     "CATALOG_FILE",
     "CATALOG_VERSION",
-    "DEFAULT_CATALOG_DIR",
+    "LOCK_FILE",
+    "LOCK_TIMEOUT_S",
+    "SHIPPED_CATALOG_DIR",
     "Catalog",
     "generate_catalog",
+    "user_catalog_dir",
 ]
+
+logger = logging.getLogger(__name__)
 
 CATALOG_FILE = "catalog.yaml"
 CATALOG_VERSION = 1
-#: The catalog shipped with the repository (``objects/`` at the repository root).
-DEFAULT_CATALOG_DIR = Path(__file__).resolve().parents[2] / "objects"
+#: Lock file of a catalog folder, held by :meth:`Catalog.add` for its read-modify-write.
+LOCK_FILE = ".catalog.lock"
+#: Longest :meth:`Catalog.add` waits for another process's addition (s); one addition takes a
+#: second or two (the drop scene compiles), so a minute only runs out when a process hangs.
+LOCK_TIMEOUT_S = 60.0
+#: The shipped catalog (package data ``prosthesis_grasp/objects/shipped``); read-only.
+SHIPPED_CATALOG_DIR = resource_dir("prosthesis_grasp.objects", "shipped")
+
+
+def user_catalog_dir() -> Path:
+    """Return the user catalog's folder: ``objects`` in the per-user data folder (not created)."""
+    return user_data_dir() / "objects"
+
+
+def _read_document(root: Path) -> tuple[list[ObjectSpec], SplitConfig]:
+    path = root / CATALOG_FILE
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise DataFormatError(f"{path}: cannot read the catalog ({exc})") from exc
+    if not isinstance(data, dict) or data.get("version") != CATALOG_VERSION:
+        raise DataFormatError(
+            f"{path}: expected a mapping with version {CATALOG_VERSION}; "
+            f"got {type(data).__name__} with version "
+            f"{data.get('version') if isinstance(data, dict) else None!r}"
+        )
+    try:
+        specs = [ObjectSpec.from_dict(entry, root) for entry in data.get("objects") or []]
+        config = SplitConfig.from_dict(data.get("split_config") or {})
+    except (ConfigError, KeyError, TypeError) as exc:
+        raise DataFormatError(f"{path}: bad entry ({exc})") from exc
+    return specs, config
 
 
 @dataclass(frozen=True)
@@ -50,42 +102,43 @@ class Catalog:
     """A loaded catalog (read-only; :meth:`add` returns a new one).
 
     Attributes:
-        root: the catalog folder.
-        specs: objects by name, in catalog order.
-        split_config: how the splits are drawn.
-        splits: the seen/unseen lists.
+        root: the catalog folder this catalog writes to (the user catalog when merged).
+        specs: objects by name, in catalog order (the base's first).
+        split_config: how the splits of this folder's objects are drawn.
+        splits: the seen/unseen lists of every object (the base's merged with this folder's).
+        base: the read-only catalog merged under this one (the shipped catalog), or ``None``.
     """
 
     root: Path
     specs: Mapping[str, ObjectSpec]
     split_config: SplitConfig
     splits: Splits
+    base: Catalog | None = None
 
     @classmethod
     def load(cls, root: Path | None = None) -> Catalog:
-        """Load ``catalog.yaml`` from ``root`` (default :data:`DEFAULT_CATALOG_DIR`).
+        """Load a catalog.
+
+        Args:
+            root: a catalog folder, loaded alone. ``None`` (default): the shipped catalog merged
+                with the user catalog (:func:`user_catalog_dir`; empty until the first import).
 
         Raises:
-            DataFormatError: the file is missing or malformed.
+            DataFormatError: ``catalog.yaml`` is missing or malformed.
         """
-        root = Path(root) if root is not None else DEFAULT_CATALOG_DIR
-        path = root / CATALOG_FILE
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise DataFormatError(f"{path}: cannot read the catalog ({exc})") from exc
-        if not isinstance(data, dict) or data.get("version") != CATALOG_VERSION:
-            raise DataFormatError(
-                f"{path}: expected a mapping with version {CATALOG_VERSION}; "
-                f"got {type(data).__name__} with version "
-                f"{data.get('version') if isinstance(data, dict) else None!r}"
-            )
-        try:
-            specs = [ObjectSpec.from_dict(entry, root) for entry in data.get("objects") or []]
-            config = SplitConfig.from_dict(data.get("split_config") or {})
-        except (ConfigError, KeyError, TypeError) as exc:
-            raise DataFormatError(f"{path}: bad entry ({exc})") from exc
-        return cls._build(root, specs, config)
+        if root is not None:
+            return cls._build(Path(root), *_read_document(Path(root)))
+        base = cls._build(SHIPPED_CATALOG_DIR, *_read_document(SHIPPED_CATALOG_DIR))
+        return cls._at(user_catalog_dir(), base)
+
+    @classmethod
+    def _at(cls, root: Path, base: Catalog | None) -> Catalog:
+        """The catalog stored at ``root`` (empty when it has no ``catalog.yaml``) over ``base``."""
+        if (root / CATALOG_FILE).is_file():
+            specs, config = _read_document(root)
+        else:
+            specs, config = [], base.split_config if base is not None else SplitConfig()
+        return cls._build(root, specs, config, base)
 
     @classmethod
     def empty(cls, root: Path, split_config: SplitConfig | None = None) -> Catalog:
@@ -96,14 +149,27 @@ class Catalog:
         return catalog
 
     @classmethod
-    def _build(cls, root: Path, specs: Sequence[ObjectSpec], config: SplitConfig) -> Catalog:
-        by_name: dict[str, ObjectSpec] = {}
+    def _build(
+        cls,
+        root: Path,
+        specs: Sequence[ObjectSpec],
+        config: SplitConfig,
+        base: Catalog | None = None,
+    ) -> Catalog:
+        by_name: dict[str, ObjectSpec] = dict(base.specs) if base is not None else {}
         for spec in specs:
             if spec.name in by_name:
-                raise DataFormatError(f"{root / CATALOG_FILE}: object {spec.name!r} listed twice")
+                where = (
+                    "listed twice"
+                    if base is None or spec.name not in base.specs
+                    else (f"also in the catalog {base.root}")
+                )
+                raise DataFormatError(f"{root / CATALOG_FILE}: object {spec.name!r} {where}")
             by_name[spec.name] = spec
-        splits = make_splits({n: s.category for n, s in by_name.items()}, config)
-        return cls(root=root, specs=by_name, split_config=config, splits=splits)
+        splits = make_splits({s.name: s.category for s in specs}, config)
+        if base is not None:
+            splits = merge_splits(base.splits, splits)
+        return cls(root=root, specs=by_name, split_config=config, splits=splits, base=base)
 
     def __len__(self) -> int:
         return len(self.specs)
@@ -117,9 +183,40 @@ class Catalog:
         return list(self.specs)
 
     @property
+    def own(self) -> list[ObjectSpec]:
+        """The objects stored in :attr:`root` (not those of :attr:`base`), in catalog order."""
+        inherited = self.base.specs if self.base is not None else {}
+        return [s for n, s in self.specs.items() if n not in inherited]
+
+    @property
     def categories(self) -> list[str]:
         """Sorted categories present."""
         return sorted({s.category for s in self.specs.values()})
+
+    @property
+    def known_categories(self) -> list[str]:
+        """Sorted categories an addition may use without ``new_category``: the library's
+        :data:`~prosthesis_grasp.objects.spec.CATEGORIES` and those already in the catalog."""
+        return sorted({*CATEGORIES, *self.categories})
+
+    def check_category(self, category: str, *, new_category: bool = False) -> str:
+        """Return ``category`` if an addition may use it.
+
+        Args:
+            category: the category of an object to add.
+            new_category: accept a category not yet known (it becomes a training category of
+                the instance split and, unless held out, of the category split).
+
+        Raises:
+            ConfigError: the category is unknown and ``new_category`` is false.
+        """
+        if new_category or category in self.known_categories:
+            return category
+        raise ConfigError(
+            f"unknown object category {category!r}; known categories are: "
+            f"{', '.join(self.known_categories)}. A new category becomes a training category: "
+            "pass new_category=True (CLI: --new-category) to add it on purpose"
+        )
 
     def get(self, name: str) -> ObjectSpec:
         """Return the object called ``name``.
@@ -144,12 +241,14 @@ class Catalog:
         return [self.specs[n] for n in names]
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the YAML document."""
+        """Return the YAML document of :attr:`root` (its own objects and their splits)."""
+        own = self.own
+        splits = make_splits({s.name: s.category for s in own}, self.split_config)
         return {
             "version": CATALOG_VERSION,
             "split_config": self.split_config.to_dict(),
-            "splits": self.splits.to_dict(),
-            "objects": [spec.to_dict(self.root) for spec in self.specs.values()],
+            "splits": splits.to_dict(),
+            "objects": [spec.to_dict(self.root) for spec in own],
         }
 
     def _write_yaml(self) -> None:
@@ -163,20 +262,57 @@ class Catalog:
             Path(tmp).unlink(missing_ok=True)
             raise
 
-    def add(self, assets: ObjectAssets, *, verify: bool = True) -> Catalog:
+    def _is_shipped(self) -> bool:
+        return self.root.resolve() == SHIPPED_CATALOG_DIR.resolve() and self.base is None
+
+    def add(
+        self, assets: ObjectAssets, *, verify: bool = True, new_category: bool = False
+    ) -> Catalog:
         """Write ``assets`` into the catalog atomically and return the new catalog.
+
+        Safe between processes: the whole read-modify-write holds the catalog's lock file, and
+        ``catalog.yaml`` is re-read under the lock, so objects another process added since this
+        catalog was loaded are kept (the returned catalog lists them too).
 
         Args:
             assets: the object (from a generator, :func:`import_mesh` or the YCB loader).
             verify: compile the object's drop scene in MuJoCo before committing.
+            new_category: accept a category the catalog does not know yet (see
+                :meth:`check_category`).
 
         Raises:
-            ConfigError: an object of that name exists.
+            ConfigError: an object of that name exists, the category is unknown, the folder is
+                the installed shipped catalog, or the lock is held longer than
+                :data:`LOCK_TIMEOUT_S`.
             MeshError, ModelError: the assets cannot be written or compiled (nothing is kept).
         """
-        if assets.name in self.specs:
+        self.check_category(assets.category, new_category=new_category)
+        if self._is_shipped() and not os.access(self.root, os.W_OK):
             raise ConfigError(
-                f"object {assets.name!r} is already in the catalog {self.root}; choose another name"
+                f"the shipped catalog {self.root} is read-only; import into the user catalog "
+                f"({user_catalog_dir()}) or pass another catalog folder"
+            )
+        self.root.mkdir(parents=True, exist_ok=True)
+        lock = FileLock(self.root / LOCK_FILE, timeout=LOCK_TIMEOUT_S)
+        try:
+            with lock:
+                current = type(self)._at(self.root, self.base)
+                return current._add_locked(assets, verify=verify)
+        except Timeout as exc:
+            raise ConfigError(
+                f"the catalog {self.root} is locked by another process "
+                f"({self.root / LOCK_FILE}) for more than {LOCK_TIMEOUT_S:g} s; if no import "
+                "is running, that process died: retry"
+            ) from exc
+
+    def _add_locked(self, assets: ObjectAssets, *, verify: bool) -> Catalog:
+        """:meth:`add` once the lock is held and ``self`` is what ``catalog.yaml`` holds."""
+        if assets.name in self.specs:
+            where = self.root
+            if self.base is not None and assets.name in self.base.specs:
+                where = self.base.root
+            raise ConfigError(
+                f"object {assets.name!r} is already in the catalog {where}; choose another name"
             )
         final = self.root / "assets" / assets.name
         if final.exists():
@@ -195,10 +331,11 @@ class Catalog:
                 visual_mesh=final / staged.visual_mesh.name,
                 collision_file=final / staged.collision_file.name,
             )
-            new = self._build(self.root, [*self.specs.values(), spec], self.split_config)
+            new = self._build(self.root, [*self.own, spec], self.split_config, self.base)
             os.rename(staging, final)
             moved = True
             new._write_yaml()
+            logger.info("added %s (%s) to %s", spec.name, spec.category, self.root)
             return new
         except BaseException:
             if moved:
@@ -244,5 +381,6 @@ def generate_catalog(
             assets = generate(category, rng, name=f"{category}_{i:02d}")
             source = dict(assets.source)
             source["seed"] = [seed, known.index(category), i]
-            catalog = catalog.add(replace(assets, source=source), verify=False)
+            # The folder is new and this call its only writer: no lock, no re-read.
+            catalog = catalog._add_locked(replace(assets, source=source), verify=False)
     return catalog

@@ -1,19 +1,31 @@
-"""The ``prosthesis-grasp objects`` command: list, show, import, render, generate."""
+"""The ``prosthesis-grasp objects`` command: list, show, import, render, generate, where.
+
+Without ``--catalog`` the commands read the shipped catalog merged with the user catalog, and
+``import`` writes into the user catalog (``objects where`` prints both folders); with
+``--catalog FOLDER`` they read and write that folder alone.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from prosthesis_grasp.objects.catalog import Catalog
 
 __all__ = ["register"]
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``objects`` sub-command and its actions to ``subparsers``."""
     parser = subparsers.add_parser("objects", help="object catalog: list, show, import, render")
     parser.add_argument(
-        "--catalog", type=Path, default=None, help="catalog folder (default: objects/ of the repo)"
+        "--catalog",
+        type=Path,
+        default=None,
+        help="catalog folder (default: the shipped catalog plus your imports; see 'where')",
     )
     actions = parser.add_subparsers(dest="objects_action", required=True, metavar="ACTION")
 
@@ -31,7 +43,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 
     p_import = actions.add_parser("import", help="import a mesh file into the catalog (atomic)")
     p_import.add_argument("path", type=Path)
-    p_import.add_argument("--category", required=True)
+    p_import.add_argument("--category", required=True, help="a known category (see --new-category)")
+    p_import.add_argument(
+        "--new-category",
+        action="store_true",
+        help="accept a category the catalog does not know yet (it becomes a training category)",
+    )
+    p_import.add_argument(
+        "--fill-holes",
+        action="store_true",
+        help="fill holes larger than 1 %% of the surface (closes the solid; changes its mass)",
+    )
+    p_import.add_argument(
+        "--largest-body",
+        action="store_true",
+        help="keep the largest of several separate bodies instead of refusing the file",
+    )
     p_import.add_argument("--name", default=None)
     p_import.add_argument("--mass", type=float, default=None, help="kg (default: from density)")
     p_import.add_argument("--density", type=float, default=None, help="kg/m^3 (default 1000)")
@@ -45,13 +72,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         help="hand whose largest aperture the object must fit (mia_right)",
     )
     p_import.add_argument("--decomposition", choices=("auto", "always", "never"), default="auto")
-    p_import.add_argument("--cache-dir", type=Path, default=None, help="CoACD cache folder")
+    p_import.add_argument(
+        "--cache-dir", type=Path, default=None, help="CoACD cache folder (default: user cache)"
+    )
     p_import.set_defaults(handler=_import)
 
     p_render = actions.add_parser("render", help="render the catalog as an image grid (PNG)")
     p_render.add_argument("--out", type=Path, required=True)
     p_render.add_argument("--columns", type=int, default=6)
-    p_render.add_argument("--size", type=int, default=160, help="pixels per object")
+    p_render.add_argument(
+        "--size", type=int, default=160, help="pixels per object, 16 to 640 (default 160)"
+    )
     p_render.add_argument("--names", nargs="*", default=None, help="objects (default: all)")
     p_render.set_defaults(handler=_render)
 
@@ -61,8 +92,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p_gen.add_argument("--per-category", type=int, default=4)
     p_gen.set_defaults(handler=_generate)
 
+    p_where = actions.add_parser("where", help="print the catalog, user and cache folders")
+    p_where.set_defaults(handler=_where)
 
-def _catalog(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+
+def _catalog(args: argparse.Namespace) -> Catalog:
     from prosthesis_grasp.objects.catalog import Catalog
 
     return Catalog.load(args.catalog)
@@ -114,6 +148,8 @@ def _import(args: argparse.Namespace) -> int:
     from prosthesis_grasp.objects.mesh_import import DEFAULT_DENSITY, import_mesh
 
     catalog = _catalog(args)
+    # Checked before the (slow) decomposition; Catalog.add checks it again under its lock.
+    catalog.check_category(args.category, new_category=args.new_category)
     assets = import_mesh(
         args.path,
         args.category,
@@ -124,13 +160,16 @@ def _import(args: argparse.Namespace) -> int:
         max_aperture=_aperture(args),
         decomposition=args.decomposition,
         cache_dir=args.cache_dir,
+        fill_holes=args.fill_holes,
+        largest_body=args.largest_body,
     )
-    new = catalog.add(assets)
+    new = catalog.add(assets, new_category=args.new_category)
     spec = new.get(assets.name)
     print(
         f"imported {spec.name} ({spec.category}): mass {spec.mass:.3f} kg, "
         f"{len(spec.load_hulls()) + len(spec.load_spheres())} collision pieces, "
-        f"critical dimension {1000 * spec.metadata.critical_dimension:.1f} mm"
+        f"critical dimension {1000 * spec.metadata.critical_dimension:.1f} mm; "
+        f"catalog {new.root}"
     )
     return 0
 
@@ -150,4 +189,17 @@ def _generate(args: argparse.Namespace) -> int:
 
     catalog = generate_catalog(args.out, seed=args.seed, per_category=args.per_category)
     print(f"generated {len(catalog)} objects into {args.out}")
+    return 0
+
+
+def _where(args: argparse.Namespace) -> int:
+    from prosthesis_grasp._paths import CACHE_DIR_ENV, DATA_DIR_ENV
+    from prosthesis_grasp.objects.catalog import SHIPPED_CATALOG_DIR, user_catalog_dir
+    from prosthesis_grasp.objects.decompose import default_cache_dir
+
+    if args.catalog is not None:
+        print(f"catalog:  {args.catalog}")
+    print(f"shipped:  {SHIPPED_CATALOG_DIR} (package data, never written)")
+    print(f"user:     {user_catalog_dir()} (imports; ${DATA_DIR_ENV} overrides its parent)")
+    print(f"cache:    {default_cache_dir()} (CoACD; ${CACHE_DIR_ENV} overrides its parent)")
     return 0

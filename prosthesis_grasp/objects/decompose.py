@@ -1,9 +1,10 @@
-"""Convex decomposition with CoACD, cached on disk by mesh hash and CoACD parameters.
+"""Convex decomposition with CoACD, cached on disk by mesh hash, CoACD version and parameters.
 
-The cache folder is, in order: the ``cache_dir`` argument; ``$PROSTHESIS_GRASP_CACHE/coacd``
-when the environment variable ``PROSTHESIS_GRASP_CACHE`` (the library's cache root) is set;
-``~/.cache/prosthesis_grasp/coacd``. Each entry is ``<sha256>.npz`` holding the hulls' vertices
-and faces, where the hash covers the mesh's vertices (float64), faces (int64) and the parameters.
+The cache folder is the ``cache_dir`` argument, else ``coacd`` in the per-user cache folder
+(:func:`prosthesis_grasp._paths.user_cache_dir`: ``$PROSTHESIS_GRASP_CACHE_DIR`` when set, else
+the platform's, ``~/.cache/prosthesis_grasp`` on Linux). Each entry is ``<sha256>.npz`` holding
+the hulls' vertices and faces, where the hash covers the mesh's vertices (float64), faces
+(int64), the installed CoACD's version (another version may cut differently) and the parameters.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import json
 import os
 import tempfile
 from dataclasses import asdict, dataclass
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -20,19 +22,17 @@ import trimesh
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_range
+from prosthesis_grasp._paths import user_cache_dir
 from prosthesis_grasp.errors import ConfigError, MeshError
 
 __all__ = [
-    "CACHE_ENV",
     "CoacdParams",
     "Decomposition",
     "cache_key",
+    "coacd_version",
     "decompose",
     "default_cache_dir",
 ]
-
-#: Environment variable naming the library's cache root.
-CACHE_ENV = "PROSTHESIS_GRASP_CACHE"
 
 
 @dataclass(frozen=True)
@@ -87,18 +87,36 @@ class Decomposition:
 
 
 def default_cache_dir() -> Path:
-    """Return the CoACD cache folder (see the module docstring)."""
-    root = os.environ.get(CACHE_ENV)
-    if root:
-        return Path(root).expanduser() / "coacd"
-    return Path("~/.cache/prosthesis_grasp/coacd").expanduser()
+    """Return the CoACD cache folder: ``coacd`` in the per-user cache folder (not created)."""
+    return user_cache_dir() / "coacd"
 
 
-def cache_key(vertices: NDArray[np.float64], faces: NDArray[np.int64], params: CoacdParams) -> str:
-    """Return the sha256 hex digest of a mesh and the CoACD parameters."""
+def coacd_version() -> str:
+    """Return the installed CoACD's version (``"unknown"`` when its metadata is missing)."""
+    try:
+        return metadata.version("coacd")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def cache_key(
+    vertices: NDArray[np.float64],
+    faces: NDArray[np.int64],
+    params: CoacdParams,
+    version: str | None = None,
+) -> str:
+    """Return the sha256 hex digest of a mesh, the CoACD version and the CoACD parameters.
+
+    Args:
+        vertices: mesh vertices (N, 3), m.
+        faces: triangle indices (M, 3).
+        params: CoACD settings.
+        version: CoACD version (default: the installed one, :func:`coacd_version`).
+    """
     digest = hashlib.sha256()
     digest.update(np.ascontiguousarray(vertices, dtype=np.float64).tobytes())
     digest.update(np.ascontiguousarray(faces, dtype=np.int64).tobytes())
+    digest.update(f"coacd {version or coacd_version()}".encode())
     digest.update(json.dumps(asdict(params), sort_keys=True).encode())
     return digest.hexdigest()
 

@@ -15,11 +15,15 @@ from prosthesis_grasp.errors import MeshError
 from prosthesis_grasp.objects.spec import ObjectMetadata
 
 __all__ = [
+    "SOLID_BASES",
     "MassProperties",
+    "Solid",
     "critical_dimension",
     "hull_mesh",
     "mass_properties",
     "metadata_of",
+    "solid_of",
+    "solid_of_hulls",
     "write_hulls",
     "write_obj",
 ]
@@ -34,19 +38,122 @@ class MassProperties:
         com: centre of mass (m), shape (3,).
         inertia: MuJoCo ``fullinertia`` (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) about the centre of mass
             for the given mass (kg m^2).
-        from_hulls: True when the visual mesh was not watertight and the convex hulls gave the
-            volume (overlaps between hulls are counted twice).
+        from_hulls: True when the union of the convex hulls gave the solid (the visual mesh
+            encloses none, see :func:`solid_of`).
+        basis: what gave the solid, one of :data:`SOLID_BASES`.
     """
 
     volume: float
     com: NDArray[np.float64]
     inertia: NDArray[np.float64]
     from_hulls: bool
+    basis: str = "visual mesh"
+
+
+#: What :func:`solid_of` takes as an object's solid, in the order it tries them.
+SOLID_BASES = ("visual mesh", "union of shells", "closed surface", "hulls")
+
+
+@dataclass(frozen=True)
+class Solid:
+    """The solid an object's mass fills (see :func:`solid_of`).
+
+    Attributes:
+        mesh: a closed surface bounding the solid (object frame, m).
+        basis: one of :data:`SOLID_BASES`.
+        shells: volumes (m^3) of the visual mesh's closed shells when they overlap (their sum
+            exceeds ``mesh``'s volume), else empty.
+        non_manifold_edges: edges of the visual mesh shared by more than two faces.
+        shell_count: connected pieces of the visual mesh.
+    """
+
+    mesh: trimesh.Trimesh
+    basis: str
+    shells: tuple[float, ...] = ()
+    non_manifold_edges: int = 0
+    shell_count: int = 1
 
 
 def hull_mesh(vertices: NDArray[np.float64]) -> trimesh.Trimesh:
     """Return the convex hull of ``vertices`` ((N, 3), m) as a watertight mesh."""
     return trimesh.convex.convex_hull(np.asarray(vertices, dtype=np.float64))
+
+
+def solid_of_hulls(hulls: Sequence[NDArray[np.float64]]) -> trimesh.Trimesh:
+    """Return the union of the convex hulls of ``hulls`` (each (N, 3), m) as one closed mesh.
+
+    Overlapping hulls (CoACD's pieces overlap) count once, so the union's volume, centre of mass
+    and inertia are those of the solid they cover.
+
+    Raises:
+        MeshError: the union cannot be computed or has no volume.
+    """
+    pieces = [hull_mesh(h) for h in hulls]
+    if len(pieces) == 1:
+        return pieces[0]
+    try:
+        union = trimesh.boolean.union(pieces, engine="manifold")
+    except Exception as exc:  # manifold3d raises its own types
+        raise MeshError(f"cannot unite {len(pieces)} collision hulls ({exc})") from exc
+    if not isinstance(union, trimesh.Trimesh) or not union.volume > 0.0:
+        raise MeshError(f"the union of {len(pieces)} collision hulls has no volume")
+    return union
+
+
+def _is_closed_surface(mesh: trimesh.Trimesh) -> bool:
+    """True when every directed edge has its reverse as often: a closed, consistently oriented
+    surface (possibly non-manifold), whose divergence-theorem volume is exact."""
+    edges = np.asarray(mesh.edges, dtype=np.int64)
+    n = len(mesh.vertices)
+    forward = np.sort(edges[:, 0] * n + edges[:, 1])
+    backward = np.sort(edges[:, 1] * n + edges[:, 0])
+    return bool(np.array_equal(forward, backward))
+
+
+def solid_of(visual: trimesh.Trimesh, hulls: Sequence[NDArray[np.float64]]) -> Solid:
+    """Return the solid an object's mass fills, in this order of preference:
+
+    1. ``visual mesh``: the visual mesh is one closed, manifold shell;
+    2. ``union of shells``: it is several closed shells (they may overlap: their union, by
+       manifold3d, counts each point once);
+    3. ``closed surface``: it is closed and consistently oriented but non-manifold (edges shared
+       by four faces, e.g. two cubes meeting along an edge): its own volume integrals are exact;
+    4. ``hulls``: it encloses nothing (open): the union of the convex collision hulls.
+
+    Raises:
+        MeshError: a union cannot be computed.
+    """
+    if (
+        visual.is_watertight
+        and visual.is_winding_consistent
+        and visual.body_count == 1
+        and visual.volume > 0.0
+    ):
+        return Solid(visual, "visual mesh")
+    _, counts = np.unique(np.asarray(visual.edges_sorted), axis=0, return_counts=True)
+    non_manifold = int(np.sum(counts > 2))
+    shells = list(visual.split(only_watertight=False))
+    if len(shells) > 1 and all(p.is_watertight and p.volume > 0.0 for p in shells):
+        try:
+            union = trimesh.boolean.union(shells, engine="manifold")
+        except Exception as exc:  # manifold3d raises its own types
+            raise MeshError(f"cannot unite the {len(shells)} shells of the mesh ({exc})") from exc
+        volumes = tuple(float(p.volume) for p in shells)
+        overlap = sum(volumes) > float(union.volume) * (1.0 + 1e-9)
+        return Solid(
+            union,
+            "union of shells",
+            shells=volumes if overlap else (),
+            non_manifold_edges=non_manifold,
+            shell_count=len(shells),
+        )
+    if _is_closed_surface(visual) and visual.volume > 0.0:
+        return Solid(
+            visual, "closed surface", non_manifold_edges=non_manifold, shell_count=len(shells)
+        )
+    return Solid(
+        solid_of_hulls(hulls), "hulls", non_manifold_edges=non_manifold, shell_count=len(shells)
+    )
 
 
 def _six(tensor: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -60,34 +167,22 @@ def mass_properties(
 ) -> MassProperties:
     """Return volume, centre of mass and inertia of a uniform solid of total ``mass`` (kg).
 
-    The watertight visual mesh gives them exactly; an open visual mesh (common in scanned sets)
-    falls back to the union of the convex hulls, each a uniform solid of the same density.
+    The solid is :func:`solid_of`'s: the visual mesh when it is one closed shell, else the union
+    of its shells, its closed non-manifold surface, or the union of the convex hulls.
 
     Raises:
         MeshError: the solid has no positive volume.
     """
-    if visual.is_watertight and visual.is_winding_consistent and visual.volume > 0.0:
-        volume = float(visual.volume)
-        com = np.asarray(visual.center_mass, dtype=np.float64)
-        # trimesh's moment_inertia is about the centre of mass for density 1.
-        tensor = np.asarray(visual.moment_inertia, dtype=np.float64) * (mass / volume)
-        return MassProperties(volume, com, _six(tensor), from_hulls=False)
-    pieces = [hull_mesh(h) for h in hulls]
-    volumes = np.array([p.volume for p in pieces])
-    volume = float(volumes.sum())
+    solid = solid_of(visual, hulls)
+    volume = float(solid.mesh.volume)
     if not volume > 0.0:
         raise MeshError(f"solid has no volume (got {volume!r} m^3)")
-    centres = np.array([p.center_mass for p in pieces])
-    com = (volumes[:, None] * centres).sum(axis=0) / volume
-    density = mass / volume
-    tensor = np.zeros((3, 3))
-    for piece, vol, centre in zip(pieces, volumes, centres, strict=True):
-        d = centre - com
-        # Parallel-axis theorem moves each hull's inertia to the common centre of mass.
-        tensor += piece.moment_inertia * density + density * vol * (
-            np.dot(d, d) * np.eye(3) - np.outer(d, d)
-        )
-    return MassProperties(volume, com, _six(tensor), from_hulls=True)
+    com = np.asarray(solid.mesh.center_mass, dtype=np.float64)
+    # trimesh's moment_inertia is about the centre of mass for density 1.
+    tensor = np.asarray(solid.mesh.moment_inertia, dtype=np.float64) * (mass / volume)
+    return MassProperties(
+        volume, com, _six(tensor), from_hulls=solid.basis == "hulls", basis=solid.basis
+    )
 
 
 def critical_dimension(vertices: NDArray[np.float64]) -> float:

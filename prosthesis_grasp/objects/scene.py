@@ -26,12 +26,21 @@ if TYPE_CHECKING:
     from dm_control import mjcf
 
 __all__ = [
+    "MAX_TILE_SIZE",
+    "MIN_TILE_SIZE",
     "DropResult",
     "compile_drop_scene",
     "drop_scene",
     "render_grid",
     "simulate_drop",
 ]
+
+#: Offscreen framebuffer of the drop scene (pixels, square): the largest tile render_grid draws.
+#: 640 px shows a 0.3 m object at 2 px/mm; the whole grid stays a few tens of MB (6 x 6 tiles
+#: of 640 px: 44 MB of RGB).
+MAX_TILE_SIZE = 640
+#: Smallest tile (pixels): the object name label needs about 16 px.
+MIN_TILE_SIZE = 16
 
 #: Height (m) of the object frame above the table top at the start of a drop.
 DROP_HEIGHT = 0.01
@@ -55,7 +64,9 @@ def drop_scene(spec: ObjectSpec, *, height: float = DROP_HEIGHT) -> mjcf.RootEle
     arena.visual.headlight.set_attributes(
         ambient=[0.4, 0.4, 0.4], diffuse=[0.6, 0.6, 0.6], specular=[0.1, 0.1, 0.1]
     )
-    arena.visual.get_children("global").set_attributes(offwidth=640, offheight=640)
+    arena.visual.get_children("global").set_attributes(
+        offwidth=MAX_TILE_SIZE, offheight=MAX_TILE_SIZE
+    )
     c = spec.contact
     arena.worldbody.add(
         "geom",
@@ -98,7 +109,7 @@ def compile_drop_scene(spec: ObjectSpec) -> tuple[mujoco.MjModel, mujoco.MjData]
     try:
         xml = arena.to_xml_string()
         model = mujoco.MjModel.from_xml_string(xml, arena.get_assets())
-    except (ValueError, mjcf.element.mjcf_errors.Error) as exc:  # type: ignore[attr-defined]
+    except (ValueError, mjcf.element.mjcf_errors.Error) as exc:
         raise ModelError(f"object {spec.name!r}: the drop scene does not compile ({exc})") from exc
     return model, mujoco.MjData(model)
 
@@ -184,15 +195,21 @@ def render_grid(
         The grid image, (rows * size, columns * size, 3) uint8, without labels.
 
     Raises:
-        ConfigError: no object given or ``columns``/``size`` below 1.
+        ConfigError: no object given, ``columns`` below 1 or ``size`` outside
+            [:data:`MIN_TILE_SIZE`, :data:`MAX_TILE_SIZE`] pixels.
     """
     import matplotlib.pyplot as plt
     import mujoco
 
     if not specs:
         raise ConfigError("render_grid needs at least one object; got none")
-    if columns < 1 or size < 16:
-        raise ConfigError(f"columns must be >= 1 and size >= 16; got {columns!r}, {size!r}")
+    if not isinstance(columns, int) or columns < 1:
+        raise ConfigError(f"columns must be an integer >= 1; got {columns!r}")
+    if not isinstance(size, int) or not MIN_TILE_SIZE <= size <= MAX_TILE_SIZE:
+        raise ConfigError(
+            f"size must be an integer in [{MIN_TILE_SIZE}, {MAX_TILE_SIZE}] pixels per object "
+            f"(the drop scene's offscreen framebuffer is {MAX_TILE_SIZE} px); got {size!r}"
+        )
     columns = min(columns, len(specs))
     rows = -(-len(specs) // columns)
     grid = np.full((rows * size, columns * size, 3), 255, dtype=np.uint8)

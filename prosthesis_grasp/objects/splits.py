@@ -5,8 +5,9 @@ Both splits are deterministic functions of the catalog's (name, category) pairs 
 ``"<seed>:<name>"`` and the first ``max(1, floor(unseen_fraction * n))`` become unseen (none when
 the category has a single instance, so every category keeps a seen instance). The category split
 puts every instance of ``held_out_categories`` in unseen and all others in seen. Adding an object
-can move another instance of its category between seen and unseen; the lists written to
-``catalog.yaml`` are the record.
+to a catalog folder can move another instance of its category in that folder between seen and
+unseen; the lists written to ``catalog.yaml`` are the record. A merged catalog (shipped plus
+user imports) splits each folder on its own (:func:`merge_splits`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,13 @@ from typing import Any
 from prosthesis_grasp._checks import check_choice, check_range
 from prosthesis_grasp.errors import ConfigError
 
-__all__ = ["DEFAULT_HELD_OUT_CATEGORIES", "SplitConfig", "Splits", "make_splits"]
+__all__ = [
+    "DEFAULT_HELD_OUT_CATEGORIES",
+    "SplitConfig",
+    "Splits",
+    "make_splits",
+    "merge_splits",
+]
 
 #: Categories held out of training by default: a tapered glass (seed 004's cylindrical grasp on a
 #: new profile) and the irregular shapes (geometry unlike any training category).
@@ -88,7 +95,8 @@ class Splits:
         """Return the names of split ``kind`` (instance, category), ``part`` (seen, unseen)."""
         check_choice("split kind", kind, ("instance", "category"))
         check_choice("split part", part, ("seen", "unseen"))
-        return getattr(self, f"{kind}_{part}")  # type: ignore[no-any-return]
+        names: tuple[str, ...] = getattr(self, f"{kind}_{part}")
+        return names
 
     def to_dict(self) -> dict[str, Any]:
         """Return plain YAML-ready lists."""
@@ -130,4 +138,24 @@ def make_splits(categories: Mapping[str, str], config: SplitConfig) -> Splits:
         test_categories=tuple(test_categories),
         category_seen=tuple(sorted(n for n, c in categories.items() if c not in held)),
         category_unseen=tuple(sorted(n for n, c in categories.items() if c in held)),
+    )
+
+
+def merge_splits(first: Splits, second: Splits) -> Splits:
+    """Return the splits of two disjoint sets of objects side by side (each list the sorted union).
+
+    Used for a catalog merged from two folders: each folder's objects keep the split they have
+    on their own, so adding objects to one folder never moves an object of the other.
+    """
+
+    def union(a: tuple[str, ...], b: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(sorted({*a, *b}))
+
+    return Splits(
+        instance_seen=union(first.instance_seen, second.instance_seen),
+        instance_unseen=union(first.instance_unseen, second.instance_unseen),
+        train_categories=union(first.train_categories, second.train_categories),
+        test_categories=union(first.test_categories, second.test_categories),
+        category_seen=union(first.category_seen, second.category_seen),
+        category_unseen=union(first.category_unseen, second.category_unseen),
     )

@@ -21,6 +21,7 @@ from prosthesis_grasp.trajectories import (
     check_object_mesh,
     minimum_jerk,
     sample_trajectories,
+    sample_trajectory,
 )
 from prosthesis_grasp.trajectories.cli import resolve_object_mesh
 from prosthesis_grasp.trajectories.io import load_trajectories, save_trajectories
@@ -153,6 +154,14 @@ def test_sample_count_must_be_positive(tmp_path, capsys, no_sampling):
     assert message == "-n must be a positive integer (trajectories to sample); got 0"
 
 
+def test_negative_seed(tmp_path, capsys):
+    message = cli_error(
+        capsys, "trajectories", "sample", "--object", SPHERE, "--out", str(tmp_path / "t.npz"),
+        "--seed", "-1",
+    )  # fmt: skip
+    assert message == "the seed must be a non-negative integer; got -1"
+
+
 # --- objects ---------------------------------------------------------------------------------
 
 
@@ -206,18 +215,29 @@ def test_mesh_files_the_importer_rejects_are_rejected(tmp_path, capsys, no_sampl
 
 
 def test_the_sampler_checks_the_mesh_it_is_given():
+    not_finite = re.escape(
+        "object mesh: 1 of 42 vertices are not finite (NaN or inf); every coordinate must be a "
+        "finite number of m"
+    )
+    with pytest.raises(MeshError, match=not_finite):
+        sample_trajectories(nan_sphere(), 1, None, 0)
+    with pytest.raises(MeshError, match=not_finite):
+        sample_trajectory(nan_sphere(), None, 0)
     with pytest.raises(
         MeshError,
-        match=re.escape(
-            "object mesh: 1 of 42 vertices are not finite (NaN or inf); every coordinate must "
-            "be a finite number of m"
-        ),
+        match=re.escape("object mesh: largest extent 2e-09 m is below 0.005 m, the smallest"),
     ):
-        sample_trajectories(nan_sphere(), 1, None, 0)
+        sample_trajectories(tiny_sphere(), 1, None, 0)
     with pytest.raises(
         MeshError, match=re.escape("cup: largest extent 2e-09 m is below 0.005 m, the smallest")
     ):
         check_object_mesh(tiny_sphere(), "cup")
+    # One trajectory leaves the size to its caller (the env scales checked catalog objects).
+    big = trimesh.creation.box(extents=(0.6, 0.1, 0.1))
+    big.apply_translation([0.0, 0.0, 0.05])
+    check_object_mesh(big, check_size=False)
+    with pytest.raises(MeshError, match=re.escape("largest extent 0.6 m exceeds 0.5 m")):
+        check_object_mesh(big)
     with pytest.raises(MeshError, match=r"object mesh must be a non-empty trimesh\.Trimesh"):
         check_object_mesh(trimesh.Trimesh(), "object mesh")
 

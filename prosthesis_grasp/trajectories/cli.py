@@ -58,7 +58,10 @@ def _catalog_mesh(spec: str, catalog: Catalog | str | Path | None) -> trimesh.Tr
     from prosthesis_grasp.objects.catalog import Catalog
 
     try:
-        loaded = catalog if isinstance(catalog, Catalog) else Catalog.load(catalog)
+        if isinstance(catalog, Catalog):
+            loaded = catalog
+        else:
+            loaded = Catalog.load(None if catalog is None else Path(catalog))
     except DataFormatError as exc:
         return f"a catalog object (the catalog cannot be read: {exc})"
     if spec in loaded.specs:

@@ -46,11 +46,14 @@ def as_generator(rng: np.random.Generator | int | None) -> np.random.Generator:
     """Return ``rng`` itself, or a new PCG64 generator seeded with the given integer.
 
     Raises:
-        ConfigError: ``rng`` is None or of another type (every draw needs an explicit seed).
+        ConfigError: ``rng`` is None, a negative integer or of another type (every draw needs
+            an explicit seed; numpy's seeds are non-negative).
     """
     if isinstance(rng, np.random.Generator):
         return rng
     if isinstance(rng, int | np.integer) and not isinstance(rng, bool):
+        if rng < 0:
+            raise ConfigError(f"the seed must be a non-negative integer; got {int(rng)}")
         return np.random.default_rng(int(rng))
     raise ConfigError(f"rng must be a numpy.random.Generator or an integer seed; got {rng!r}")
 
@@ -342,7 +345,8 @@ def sample_trajectory(
     Raises:
         InfeasibleTrajectoryError: nothing met the constraints within ``config.max_attempts``
             attempts, or the view check failed with ``fov_policy="raise"``.
-        MeshError: the mesh is empty, not finite or not sized in m (:func:`check_object_mesh`).
+        MeshError: the mesh is empty or not finite (:func:`check_object_mesh`; its size is
+            not checked here, see :func:`sample_trajectories`).
         ConfigError: the table height lies outside the workspace (:data:`WORKSPACE_LIMIT`).
     """
     cfg = TrajectoryConfig() if config is None else config
@@ -350,7 +354,8 @@ def sample_trajectory(
         raise ConfigError(f"config must be a TrajectoryConfig; got {cfg!r}")
     gen = as_generator(rng)
     frame = Pose() if tool_frame is None else tool_frame
-    check_object_mesh(mesh)
+    # Size is the caller's: the env scales catalog objects (checked at import) by up to 2.
+    check_object_mesh(mesh, check_size=False)
     table = check_range(
         "table height", float(as_array("table height", table_height, ())),
         -WORKSPACE_LIMIT, WORKSPACE_LIMIT, unit="m",
@@ -445,6 +450,8 @@ def sample_trajectories(
 
     Raises:
         ConfigError: ``n`` is not a positive integer; and as :func:`sample_trajectory`.
+        MeshError: the mesh is empty, not finite or not of a hand-held size in m
+            (:func:`check_object_mesh`).
     """
     from tqdm import tqdm
 

@@ -46,7 +46,9 @@ def _unit(v: NDArray[np.float64], axis: int = -1) -> NDArray[np.float64]:
     return v / np.linalg.norm(v, axis=axis, keepdims=True)
 
 
-def check_object_mesh(mesh: trimesh.Trimesh, name: str = "object mesh") -> None:
+def check_object_mesh(
+    mesh: trimesh.Trimesh, name: str = "object mesh", *, check_size: bool = True
+) -> None:
     """Check that ``mesh`` is an object the hand can be sent to: finite, and sized in m.
 
     The size bounds are the object library's (:data:`~prosthesis_grasp.objects.spec.
@@ -56,6 +58,8 @@ def check_object_mesh(mesh: trimesh.Trimesh, name: str = "object mesh") -> None:
     Args:
         mesh: the object (m).
         name: what the mesh is, for the message (the object spec or the file).
+        check_size: also check the size (off where a caller scales checked objects, as the
+            env's domain randomisation does by up to 2).
 
     Raises:
         MeshError: not a non-empty triangle mesh, a vertex is NaN or infinite, or the largest
@@ -72,6 +76,8 @@ def check_object_mesh(mesh: trimesh.Trimesh, name: str = "object mesh") -> None:
             f"{name}: {int(bad.sum())} of {len(vertices)} vertices are not finite (NaN or inf); "
             "every coordinate must be a finite number of m"
         )
+    if not check_size:
+        return
     largest = float(np.ptp(vertices, axis=0).max())
     if largest > MAX_OBJECT_EXTENT:
         raise MeshError(

@@ -37,7 +37,7 @@ TEXT_SUFFIXES = {
 }
 TEXT_NAMES = {"Makefile", "LICENSE", "constraints.txt"}
 #: Folders that are not the project's text: VCS, environments, caches, build and run outputs.
-SKIP_DIRS = {"runs", "build", "dist", "node_modules", "__pycache__"}
+SKIP_DIRS = {"runs", "build", "dist", "venv", "site-packages", "node_modules", "__pycache__"}
 
 #: A path outside the repository that the project must never name (spelled in parts so that this
 #: file does not name it).

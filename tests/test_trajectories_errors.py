@@ -127,12 +127,25 @@ def test_plot_file_of_unknown_format(tmp_path, capsys, no_sampling):
     assert ".png" in message and not out.exists()
 
 
-def test_save_leaves_no_partial_file(tmp_path):
+def test_a_failed_save_keeps_the_earlier_file(tmp_path, monkeypatch):
     mesh = resolve_object_mesh(SPHERE)
-    items = sample_trajectories(mesh, 2, TrajectoryConfig(), 3)
-    with pytest.raises(ConfigError, match="trajectory metadata must be JSON-compatible"):
-        save_trajectories(tmp_path / "t.npz", items, {"bad": object()})
-    assert list(tmp_path.iterdir()) == []
+    first, second = sample_trajectories(mesh, 2, TrajectoryConfig(), 3)
+    out = save_trajectories(tmp_path / "t.npz", [first])
+
+    def disk_full(handle, **arrays):
+        handle.write(b"PK partial")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(np, "savez_compressed", disk_full)
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(
+            f"cannot write trajectory file '{out}': [Errno 28] No space left on device"
+        ),
+    ):
+        save_trajectories(out, [second])
+    assert [p.name for p in tmp_path.iterdir()] == ["t.npz"]
+    assert load_trajectories(out)[0].equals(first)
 
 
 @pytest.mark.parametrize("value", ["-1", "0"])

@@ -349,7 +349,7 @@ def test_rule_based_baseline_grasps_cans(env: gym.Env) -> None:
 
 @pytest.mark.slow
 def test_rule_based_baseline_grasps_low_objects() -> None:
-    """Bowls and irregular shapes under 10 cm, grasped with the tilted palm (a top grasp put
+    """Bowls and irregular shapes under 10 cm, grasped with the tilted palm (a top grasp puts
     the open thumb into the table in 29 of 40 episodes): measured 15 of 20 seeded episodes,
     4 table collisions (17 and 1 without the thumb's lead, which presses some of these
     grasps into the table and is kept for what it saves on balls and side grasps)."""

@@ -72,11 +72,11 @@ RESET_OPTIONS = ("object", "scale")
 #: palm's path keeps 5 cm above the table (the little finger reaches 7 cm below it), objects at
 #: least 10 cm tall are grasped from the side and every object at three quarters of its height.
 #: The last two because the open Mia spans 88 mm from the little fingertip (72 mm below the grasp
-#: site) to the thumb tip (16 mm above it): aimed at mid-height, a high start's line met a can's
-#: upper side or top, the thumb closed over the rim and tipped the can, and a lower grasp put the
-#: little finger into the table. Measured with the rule-based baseline (synchronised closing),
-#: 160 seeded episodes of the seen split: 49 % before, 59 % with both; the seen cans 17 of 28
-#: before, 26 of 28 with both.
+#: site) to the thumb tip (16 mm above it): aimed at mid-height, a high start's line meets a
+#: can's upper side or top, the thumb closes over the rim and tips the can, and a lower grasp
+#: puts the little finger into the table. Measured with the rule-based baseline (synchronised
+#: closing), 160 seeded episodes of the seen split: 59 % with both, 49 % with neither; the seen
+#: cans 26 of 28 with both, 17 of 28 with neither.
 DEFAULT_TRAJECTORY = TrajectoryConfig(
     lift_height=0.15,
     surface_offset=0.005,
@@ -84,11 +84,12 @@ DEFAULT_TRAJECTORY = TrajectoryConfig(
     path_clearance=0.05,
     aim_height=0.75,
     side_grasp_height=0.10,
-    # Objects under 10 cm (bowls, flat boxes, irregular): a top grasp put the open thumb, 95 mm
+    # Objects under 10 cm (bowls, flat boxes, irregular): a top grasp puts the open thumb, 95 mm
     # out of the palm, into the table. The palm tilted 40 deg (0.7 rad) from facing down, thumb
     # side up and fingers pointing away from the user, lifts the thumb to 39 mm below the grasp
     # site (fingers' sweep 47 mm); the site at least 4 cm above the table and 2 cm beyond the
-    # aim line. Measured (rule-based, seeds 0-39 of the seen low objects): 2 of 40 -> 25 of 40.
+    # aim line. Measured (rule-based, seeds 0-39 of the seen low objects): 25 of 40 successes
+    # with the tilt, 2 of 40 with a top grasp.
     low_grasp_tilt=0.7,
     low_grasp_height=0.04,
     low_grasp_shift=0.02,
@@ -172,9 +173,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
     ## Description
     A simulated user moves the hand (free joint behind a mocap weld, so contacts stay physical)
     from a start pose on a dome around an object to a goal pose at the object's surface
-    (seed 004 5.1), dwells, lifts it and holds. The agent drives the three finger motors, sees a
-    fused point cloud (wrist depth camera + the hand's imagined cloud, seed 004 5.2) and its
-    proprioception. An optional EMG trigger gates closing as a prosthesis user would.
+    (seed 004 5.1; ``docs/DESIGN.md`` names the sources), dwells, lifts it and holds. The agent
+    drives the three finger motors, sees a fused point cloud (wrist depth camera + the hand's
+    imagined cloud, seed 004 5.2) and its proprioception. An optional EMG trigger gates closing as a prosthesis user would.
     Approaches (``DEFAULT_TRAJECTORY``): objects at least 10 cm tall are met from the side at
     three quarters of their height, lower ones with the palm tilted 0.7 rad from facing down
     (the thumb's side up), so that the open thumb clears the table.
@@ -345,7 +346,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
             # points above a 5 mm margin; 0.6 m: beyond the dome's 0.55 m nothing matters.
             table_margin=0.015,
             workspace_radius=0.6,
-            # Measured in this scene (bench/env.py, 64 x 48): the GL render took 0.7-1.9 ms per
+            # Measured in this scene (bench/env.py, 64 x 48): the GL render takes 0.7-1.9 ms per
             # frame against 1.9-4.2 ms for mj_multiRay, whose cost grows with the objects'
             # visual mesh triangles (1,500-2,500 here); both agree within 2 mm.
             backend="gl",
@@ -397,7 +398,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
         # Step-path constants: the substep fractions per physics timestep (_substep_fractions);
         # set at each reset, where the scene and MjData change: views of the mocap row and the
         # controls (indexing data.mocap_pos and friends builds a new array object each time, 3
-        # per substep; measured 23 -> 16 us per step) and the geoms' codes as a Python list
+        # per substep; measured 16 us per step with the views, 23 us indexing) and the geoms'
+        # codes as a Python list
         # (fast to index one by one in _contacts).
         self._fractions_cache: tuple[float, int, NDArray[np.float64]] | None = None
         self._substep_views: tuple[NDArray[np.float64], ...] = ()
@@ -767,7 +769,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
         """:func:`~prosthesis_grasp.transforms.quat_normalize` of the interpolated quaternions,
         the same operations without its input checks: they blend two unit quaternions of the
         episode's trajectory (checked when sampled) with a non-negative dot product, so they are
-        finite and of norm >= 1 / sqrt(2). Measured: 40 -> 8 us per step (bench/env.py)."""
+        finite and of norm >= 1 / sqrt(2). Measured: 8 us per step, 40 us with the checks
+        (bench/env.py)."""
         # np.linalg.norm(q, axis=-1, keepdims=True) is this expression for real arrays.
         norm = np.sqrt(np.add.reduce(quats * quats, axis=-1, keepdims=True))
         q = quats / norm
@@ -797,7 +800,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         assert data is not None
         # The same tests as np.all / np.max with fewer dispatch layers, and without a separate
         # finiteness test of qvel: a NaN or infinite velocity already fails the bound (NaN
-        # compares false). Measured: 21 -> 7 us per step (bench/env.py).
+        # compares false). Measured: 7 us per step, 21 us with np.all / np.max (bench/env.py).
         finite = bool(np.isfinite(data.qpos).all())
         bounded = finite and np.abs(data.qvel).max() < _STATE_LIMIT
         return not bounded or self._warning_count() > self._baseline_warnings
@@ -822,7 +825,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
             # few dozen contacts at most, where the 24 numpy calls of the vectorised version
             # cost more. Same tests: an object contact's other geom counts when it is the palm
             # or a finger; a table contact counts when its other geom is the palm or a finger.
-            # Measured: 39 -> 6 us per step with 7 contacts (bench/env.py).
+            # Measured with 7 contacts: 6 us per step, 39 us vectorised (bench/env.py).
             codes = self._geom_codes
             hand_table: list[int] = []
             for i, (g1, g2) in enumerate(data.contact.geom[:n].tolist()):
@@ -856,9 +859,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
     def _evaluate(
         self, contacts: dict[str, Any], action: NDArray
     ) -> tuple[float, dict[str, float], Outcome | None]:
-        # Measured: 63 -> 30 us per step (bench/env.py), by calling the ufuncs that np.linalg.norm,
-        # np.mean, np.sum and np.clip dispatch to (same operations, same order) and by indexing
-        # the object's pose once.
+        # The ufuncs that np.linalg.norm, np.mean, np.sum and np.clip dispatch to, called directly
+        # (same operations, same order), and the object's pose indexed once: 30 us per step
+        # against 63 us with the numpy functions (bench/env.py).
         assert self._scene is not None and self.data is not None
         scene, data = self._scene, self.data
         sc, rc = self.success_config, self.reward_config
@@ -1002,8 +1005,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
         Per motor on Python floats: the same IEEE operations in the same order as the array
         expressions they replace (``2 (q - low) / (high - low) - 1``, ``qdot / speed``, then
-        np.clip's rule), without some twenty numpy calls on 3-element arrays.
-        Measured: 37 -> 15 us per step of _observation's own time (bench/env.py).
+        np.clip's rule), without some twenty numpy calls on 3-element arrays: 15 us per step of
+        _observation's own time against 37 us for the array expressions (bench/env.py).
         """
         assert self._scene is not None
         scene = self._scene

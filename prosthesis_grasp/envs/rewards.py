@@ -1,8 +1,9 @@
 """Reward terms and the episode outcome taxonomy of the grasp environment.
 
 Rewards are DexPoint-style shaped terms (Qin et al., CoRL 2022: reach, contact, lift, control
-penalty; the contact term was essential there), weighted by :class:`RewardConfig`; each term is
-reported in ``info["reward_terms"]``. The sparse variant pays 1 on success and nothing else.
+penalty; its ablation finds the contact term essential), weighted by :class:`RewardConfig`; each
+term is reported in ``info["reward_terms"]``. The sparse variant pays 1 on success and nothing
+else.
 """
 
 from __future__ import annotations

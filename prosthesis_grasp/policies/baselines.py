@@ -50,9 +50,9 @@ HAND_MARGIN = 0.025
 MIN_OBJECT_POINTS = 20
 #: How long (s) the thumb closes alone before the other motors start. Measured with
 #: close-at-goal on 320 development episodes (base seeds 5000 and 6000, 80 per split each; not
-#: the selection or report episodes): synchronised 70.9 %, lead 0.05 s 75.3 % (pushes 49 -> 29);
-#: on seed 5000 alone 0.10 s 72.5 % and 0.15 s 70.0 %: longer leads press tilted low grasps into
-#: the table (table collisions 2 -> 12-14 of 80 unseen).
+#: the selection or report episodes): lead 0.05 s 75.3 %, synchronised 70.9 % (pushes 29
+#: against 49); on seed 5000 alone 0.10 s 72.5 % and 0.15 s 70.0 %: longer leads press tilted
+#: low grasps into the table (table collisions 12-14 of 80 unseen against 2).
 THUMB_LEAD = 0.05
 
 

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from prosthesis_grasp._paths import resource_dir
 from prosthesis_grasp.errors import ConfigError, ModelError, ProsthesisGraspError
 
 if TYPE_CHECKING:
@@ -27,7 +28,7 @@ __all__ = [
 ]
 
 #: The shipped policy's folder inside the package.
-SHIPPED_DIR = Path(__file__).resolve().parent / "shipped"
+SHIPPED_DIR = resource_dir("prosthesis_grasp.policies", "shipped")
 #: File names inside a run directory (and the shipped folder).
 MODEL_FILE = "model.zip"
 NORM_FILE = "vecnormalize.pkl"

@@ -250,8 +250,8 @@ def test_bad_arguments_raise_clear_errors() -> None:
 
 
 def test_objects_takes_one_name_as_a_one_object_list() -> None:
-    environment = MiaGraspEnv(objects="bottle_00")
-    assert environment.object_names == ("bottle_00",)
+    environment = make_env("mia_grasp", objects="bottle_00")
+    assert environment.unwrapped.object_names == ("bottle_00",)
     _, info = environment.reset(seed=0)
     assert info["object"] == "bottle_00"
     environment.close()

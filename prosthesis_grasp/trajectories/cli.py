@@ -95,7 +95,8 @@ def resolve_object_mesh(
         spec: the object, as above.
         table_height: table top z (m, world).
         catalog: the catalog for names: a loaded one, its folder, or None for the default
-            (``Catalog.load()``); read only when ``spec`` is neither a primitive nor a file.
+            (``Catalog.load()``: the shipped catalog and the user's imports); read only when
+            ``spec`` is neither a primitive nor a file.
 
     Raises:
         UnknownNameError: the spec is no primitive, file or catalog name; the message lists
@@ -246,6 +247,12 @@ def _import(args: argparse.Namespace) -> int:
     return 0
 
 
+_CATALOG_HELP = (
+    "catalog folder for object names, read alone (default: the shipped catalog and the user's "
+    "imports, as `objects list` shows)"
+)
+
+
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``trajectories sample``, ``plot`` and ``import`` to the ``prosthesis-grasp`` parser."""
     parser = subparsers.add_parser(
@@ -271,7 +278,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "--catalog",
         type=Path,
         default=None,
-        help="catalog folder for object names (default: shipped)",
+        help=_CATALOG_HELP,
     )
     sample.set_defaults(handler=_sample)
     plot = commands.add_parser("plot", help="3-D plot of trajectories from an .npz file")
@@ -283,7 +290,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "--catalog",
         type=Path,
         default=None,
-        help="catalog folder for object names (default: shipped)",
+        help=_CATALOG_HELP,
     )
     plot.set_defaults(handler=_plot)
     imp = commands.add_parser(

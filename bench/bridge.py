@@ -31,8 +31,8 @@ from prosthesis_grasp.hardware.realtime import LatencyStats, LoopStats, Realtime
 from prosthesis_grasp.hardware.session import BridgeSession, SessionConfig
 
 BUDGET_FARRELL_WEIR_S = (0.100, 0.125)  # Farrell and Weir 2007, IEEE TNSRE 15(1):111-118
-BUDGET_SEED_004_S = 0.200  # seed 004, requirement 3(e)
-TARGET_P99_S = 0.020  # issue 9: p99 under 20 ms at 50 Hz
+BUDGET_SEMI_AUTONOMOUS_S = 0.200  # the project's end-to-end budget from trigger to motor command
+TARGET_P99_S = 0.020  # one control period at 50 Hz: a late cycle delays the next command
 UNLIMITED = (1e6, 1e6, 1e6)  # motor units/s
 
 
@@ -137,7 +137,7 @@ def main() -> None:
     low, high = BUDGET_FARRELL_WEIR_S
     print(
         f"bridge p99 / Farrell-Weir budget {low * 1e3:.0f}-{high * 1e3:.0f} ms: "
-        f"{p99 / low:.3f}-{p99 / high:.3f}; / seed 004 200 ms: {p99 / BUDGET_SEED_004_S:.3f}"
+        f"{p99 / low:.3f}-{p99 / high:.3f}; / seed 004 200 ms: {p99 / BUDGET_SEMI_AUTONOMOUS_S:.3f}"
     )
     print(
         f"target p99 < {TARGET_P99_S * 1e3:.0f} ms: {'met' if p99 < TARGET_P99_S else 'NOT met'}"

@@ -7,7 +7,7 @@ the same process, an SB3 MLP policy on proprio + task only. Prints ratios agains
 
     MUJOCO_GL=egl .venv/bin/python bench/policy.py [--repeats 2000] [--points 608]
 
-Target (issue 8): p99 under 5 ms for the loaded policy.
+Target: p99 under 5 ms for the loaded policy, a quarter of the 20 ms step of the 50 Hz bridge loop.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from prosthesis_grasp.hands import get_hand
 from prosthesis_grasp.hardware import agents
 from prosthesis_grasp.hardware.agents import AgentPolicy, EnvFacts, fit_cloud
 from prosthesis_grasp.hardware.interface import HandState
-from prosthesis_grasp.hardware.session import ScriptedGraspPolicy, load_policy
+from prosthesis_grasp.hardware.session import ScriptedGraspPolicy, resolve_policy_loader
 from prosthesis_grasp.policies.baselines import RuleBasedBaseline
 from prosthesis_grasp.policies.loading import PolicyNotFoundError
 
@@ -109,11 +109,11 @@ def test_rule_based_baseline_closes_at_the_goal_through_the_adapter():
 
 
 def test_named_policy_loaders_and_the_missing_shipped_policy(monkeypatch, tmp_path):
-    assert load_policy("rule_based") is agents.load_rule_based_policy
-    assert load_policy("shipped") is agents.load_shipped_policy
-    assert load_policy("scripted") is agents.NAMED_POLICIES["scripted"]
+    assert resolve_policy_loader("rule_based") is agents.load_rule_based_policy
+    assert resolve_policy_loader("shipped") is agents.load_shipped_policy
+    assert resolve_policy_loader("scripted") is agents.NAMED_POLICIES["scripted"]
     monkeypatch.setattr("prosthesis_grasp.policies.loading.SHIPPED_DIR", tmp_path)
     with pytest.raises(PolicyNotFoundError, match="no shipped policy"):
         agents.load_shipped_policy(_session())
     with pytest.raises(ConfigError, match="a policy is one of"):
-        load_policy("ppo")
+        resolve_policy_loader("ppo")

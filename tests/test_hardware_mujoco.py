@@ -20,8 +20,8 @@ from prosthesis_grasp.hardware.session import (
     BridgeSession,
     ScriptedGraspPolicy,
     SessionConfig,
-    load_policy,
     match_deliveries,
+    resolve_policy_loader,
 )
 from prosthesis_grasp.hardware.sim_hand import FirstOrderPlant, SimulatedMiaFirmware
 from prosthesis_grasp.hardware.transmission import (
@@ -91,9 +91,9 @@ def test_plant_config_errors():
     with pytest.raises(ConfigError, match=r"grasp_height_m must lie in \[0, 0.5\]"):
         MujocoPlantConfig(grasp_height_m=2.0)
     with pytest.raises(ConfigError, match="or a loader named 'module:function'; got 'no_colon'"):
-        load_policy("no_colon")
+        resolve_policy_loader("no_colon")
     with pytest.raises(ConfigError, match="has no callable 'nothing'"):
-        load_policy("prosthesis_grasp.hardware.session:nothing")
+        resolve_policy_loader("prosthesis_grasp.hardware.session:nothing")
 
 
 def test_plant_refuses_a_hand_inside_the_table():
@@ -254,6 +254,9 @@ def test_bridge_command_runs_the_rule_based_baseline(capsys):
             "--watchdog",
             "1",
             "--heartbeat-timeout",
+            "1",
+            # Any overrun fraction: the test is about the grasp, on a machine shared with others.
+            "--max-overruns",
             "1",
         ]
     )

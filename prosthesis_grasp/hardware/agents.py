@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,6 +33,8 @@ from prosthesis_grasp.errors import ConfigError, DataFormatError
 from prosthesis_grasp.hardware.transmission import speed_units_to_rad_s
 
 if TYPE_CHECKING:
+    import gymnasium as gym
+
     from prosthesis_grasp.hands import HandSpec
     from prosthesis_grasp.hardware.session import BridgeSession, Policy
 
@@ -193,7 +195,9 @@ def load_baseline_policy(session: BridgeSession, name: str) -> Policy:
     check_choice("bridge baseline", name, ("rule_based", "close_at_goal"))
     cfg = session.config
     facts = EnvFacts.for_session(session, cfg.n_observed, cfg.n_imagined)
-    return AgentPolicy(BASELINES[name](facts), session, cfg.n_observed, cfg.n_imagined)
+    # The baselines are typed for a gymnasium env but read only what EnvFacts holds.
+    agent = BASELINES[name](cast("gym.Env[Any, Any]", facts))
+    return AgentPolicy(agent, session, cfg.n_observed, cfg.n_imagined)
 
 
 def load_rule_based_policy(session: BridgeSession) -> Policy:

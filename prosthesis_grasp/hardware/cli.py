@@ -1,14 +1,25 @@
-"""The ``prosthesis-grasp bridge`` command: the hardware-in-the-loop loop over CAN and serial."""
+"""The ``prosthesis-grasp bridge`` command: the hardware-in-the-loop loop over CAN and serial.
+
+Exit codes: 0 for a run that completed, 1 for a run that failed (the bridge faulted or the loop
+overran too often; the reason goes to stderr), 2 for a bad argument or an unavailable device
+(the CLI's error exit), 130 for Ctrl-C (the shell's convention for SIGINT: 128 + 2), after the
+hand has been stopped.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
 
 #: Default hand-over distance, m (as prosthesis_grasp.hardware.session.HANDOVER_START_M, kept
 #: here so that registering the command imports nothing heavy).
 HANDOVER_START_M = (0.0, 0.25, 0.0)
+#: Exit code of a run that completed but failed.
+EXIT_RUN_FAILED = 1
+#: Exit code after Ctrl-C: 128 + SIGINT (2), as shells report a command ended by SIGINT.
+EXIT_INTERRUPTED = 130
 
-__all__ = ["register"]
+__all__ = ["EXIT_INTERRUPTED", "EXIT_RUN_FAILED", "register"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -18,10 +29,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="run camera -> perception -> policy -> trigger -> driver over CAN and the Mia bridge",
     )
     p.add_argument("--can", default="virtual", help="python-can interface (default virtual)")
-    p.add_argument("--channel", default=None, help="CAN channel (default: a fresh virtual one)")
+    p.add_argument(
+        "--channel",
+        default=None,
+        help="CAN channel (default: a fresh one on virtual, python-can's default otherwise)",
+    )
     p.add_argument("--hand", choices=("sim",), default="sim", help="the simulated MuJoCo hand")
     p.add_argument("--duration", type=float, default=10.0, help="run time, s (default 10)")
-    p.add_argument("--rate", type=float, default=50.0, help="loop rate, Hz (default 50)")
+    p.add_argument(
+        "--rate",
+        type=float,
+        default=50.0,
+        help="loop rate, Hz (default 50; 10-210 Hz with the default timeouts)",
+    )
     p.add_argument("--mode", choices=("autonomous", "confirm"), default="autonomous")
     p.add_argument("--object", default="cylinder_03", help="catalog object in the grasp")
     p.add_argument("--placement", choices=("held", "table"), default="held")
@@ -48,6 +68,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=0.3,
         help="controller heartbeat timeout of the bridge, s (0.3)",
     )
+    p.add_argument(
+        "--max-overruns",
+        type=float,
+        default=0.05,
+        help="fraction of cycles that may overrun before the run fails (default 0.05)",
+    )
     p.set_defaults(handler=_bridge)
 
 
@@ -57,7 +83,7 @@ def _bridge(args: argparse.Namespace) -> int:
         DEFAULT_POLICY,
         BridgeSession,
         SessionConfig,
-        load_policy,
+        resolve_policy_loader,
     )
 
     config = SessionConfig(
@@ -73,16 +99,24 @@ def _bridge(args: argparse.Namespace) -> int:
         seed=args.seed,
         watchdog_timeout_s=args.watchdog,
         heartbeat_timeout_s=args.heartbeat_timeout,
+        max_overrun_fraction=args.max_overruns,
     )
-    loader = load_policy(args.policy or DEFAULT_POLICY)
-    with BridgeSession(config, loader) as session:
-        stats = session.run(args.duration)
-        strain = session.client.state().strain[:, 0]
-        faults = session.client.faults
-        events = session.trigger.events
-        bridge = session.bridge.stats
-        firmware = (session.firmware.commands, session.firmware.malformed)
-        reach, grasp = session.in_reach_at, session.grasp_closed_at
+    loader = resolve_policy_loader(args.policy or DEFAULT_POLICY)
+    try:
+        with BridgeSession(config, loader) as session:
+            stats = session.run(args.duration)
+            strain = session.client.state().strain[:, 0]
+            faults = session.client.faults
+            events = session.trigger.events
+            bridge = session.bridge.stats
+            firmware = (session.firmware.commands, session.firmware.malformed)
+            reach, grasp = session.in_reach_at, session.grasp_closed_at
+            failure = None if stats.interrupted else session.failure(stats)
+            stopped = session.hand_stopped
+    except KeyboardInterrupt:
+        # Ctrl-C while the session was being built or closed; the loop itself reports below.
+        print("prosthesis-grasp: bridge: interrupted outside the loop", file=sys.stderr)
+        return EXIT_INTERRUPTED
     print(
         f"{stats.cycles} cycles at {args.rate:g} Hz, {stats.overruns} overruns, "
         f"{stats.skipped} skipped releases"
@@ -104,4 +138,15 @@ def _bridge(args: argparse.Namespace) -> int:
         f"  bridge frames {bridge.received} received, {bridge.malformed} malformed; firmware "
         f"commands {firmware[0]}, malformed {firmware[1]}"
     )
+    if stats.interrupted:
+        print(
+            f"prosthesis-grasp: bridge: interrupted after {stats.cycles} cycles "
+            f"({stats.elapsed_s:.2f} s of {args.duration:g} s); "
+            + ("the hand was stopped" if stopped else "the stop was not confirmed"),
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    if failure is not None:
+        print(f"prosthesis-grasp: bridge: the run failed: {failure}", file=sys.stderr)
+        return EXIT_RUN_FAILED
     return 0

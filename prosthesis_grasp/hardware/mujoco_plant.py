@@ -55,6 +55,7 @@ from prosthesis_grasp.hardware.transmission import (
     rad_to_units,
     units_to_rad,
 )
+from prosthesis_grasp.trajectories.timing import phase
 from prosthesis_grasp.transforms import Pose, matrix_to_quat
 
 __all__ = [
@@ -143,12 +144,6 @@ class MujocoPlantConfig:
             check_choice("camera preset", self.camera, CAMERA_PRESETS)
         check_positive("strain_counts_per_n", self.strain_counts_per_n)
         check_range("idle_current", self.idle_current, 0.0, 1024.0)
-
-
-def _min_jerk(s: float) -> float:
-    """Minimum-jerk profile of a normalised time (Flash and Hogan 1985), 0 -> 1."""
-    s = min(max(s, 0.0), 1.0)
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
 class MujocoHandPlant(HandPlant):
@@ -311,7 +306,8 @@ class MujocoHandPlant(HandPlant):
     def _object_offset(self, t: float) -> NDArray[np.float64]:
         cfg = self.config
         start = np.asarray(cfg.handover_start_m, float)
-        s = _min_jerk((t - cfg.handover_delay_s) / cfg.handover_duration_s)
+        # Minimum-jerk hand-over (Flash and Hogan 1985), as a person reaches.
+        s = float(phase("minimum_jerk", (t - cfg.handover_delay_s) / cfg.handover_duration_s))
         return (1.0 - s) * start
 
     def _place_object(self, t: float) -> None:

@@ -47,7 +47,8 @@ def _table() -> dict[str, tuple[float, float, float]]:
     table = {}
     for name in names:
         rad = np.array([right[name][m] for m in MOTOR_NAMES], float)
-        table[name] = tuple(float(u) for u in np.rint(rad_to_units(rad)))
+        units = np.rint(rad_to_units(rad))
+        table[name] = (float(units[0]), float(units[1]), float(units[2]))
     return table
 
 

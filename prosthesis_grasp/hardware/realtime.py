@@ -30,7 +30,7 @@ from prosthesis_grasp.errors import ConfigError
 
 __all__ = ["LatencyStats", "LoopStats", "RealtimeLoop", "Tick"]
 
-#: Default loop rate, Hz (issue 9; DexPoint and the env control at 20-50 Hz).
+#: Default loop rate, Hz (DexPoint and the grasp environment control at 20-50 Hz).
 DEFAULT_RATE_HZ = 50.0
 
 
@@ -70,6 +70,8 @@ class LoopStats:
         end_to_end_samples: each cycle's end-to-end latency, s.
         overrun_stages: for the overrun cycles, how often each stage was the slowest one.
         gc_collections: young-generation collections the loop ran in its slack (gc_control).
+        interrupted: the run ended on ``KeyboardInterrupt`` (``stop_on_interrupt``).
+        elapsed_s: clock time from the start of the run to its end, s.
     """
 
     cycles: int
@@ -82,6 +84,8 @@ class LoopStats:
     end_to_end_samples: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     overrun_stages: dict[str, int] = field(default_factory=dict)
     gc_collections: int = 0
+    interrupted: bool = False
+    elapsed_s: float = 0.0
 
 
 class RealtimeLoop:
@@ -130,9 +134,14 @@ class RealtimeLoop:
         *,
         duration_s: float | None = None,
         until: Callable[[], bool] | None = None,
+        stop_on_interrupt: bool = False,
     ) -> LoopStats:
         """Run until ``n_cycles`` cycles, ``duration_s`` seconds, or ``until()`` is true (checked
         after each cycle), whichever comes first; return the statistics.
+
+        With ``stop_on_interrupt`` a ``KeyboardInterrupt`` (Ctrl-C) ends the run instead of
+        propagating: the statistics of the cycles so far come back with ``interrupted`` set, so
+        that the caller can stop the hand and report. Without it the interrupt propagates.
 
         Raises:
             ConfigError: no stopping condition, or a negative count or duration.
@@ -144,20 +153,24 @@ class RealtimeLoop:
         if duration_s is not None:
             check_positive("duration_s", duration_s, unit="s", allow_zero=True)
         if not self.gc_control:
-            return self._run(n_cycles, duration_s, until)
+            return self._run(n_cycles, duration_s, until, stop_on_interrupt)
         was_enabled = gc.isenabled()
         gc.collect()
         gc.freeze()
         gc.disable()
         try:
-            return self._run(n_cycles, duration_s, until)
+            return self._run(n_cycles, duration_s, until, stop_on_interrupt)
         finally:
             gc.unfreeze()
             if was_enabled:
                 gc.enable()
 
     def _run(
-        self, n_cycles: int | None, duration_s: float | None, until: Callable[[], bool] | None
+        self,
+        n_cycles: int | None,
+        duration_s: float | None,
+        until: Callable[[], bool] | None,
+        stop_on_interrupt: bool,
     ) -> LoopStats:
         per_stage: dict[str, list[float]] = {name: [] for name, _ in self.stages}
         e2e: list[float] = []
@@ -165,46 +178,52 @@ class RealtimeLoop:
         releases: list[float] = []
         slowest: dict[str, int] = {}
         overruns = skipped = cycles = collections = 0
+        interrupted = False
         t0 = self._clock()
-        k = 0
-        while n_cycles is None or cycles < n_cycles:
-            release = t0 + k * self.period
-            # k * period, not release - t0: exact at the end even for a large clock offset.
-            if duration_s is not None and k * self.period >= duration_s - 1e-12:
-                break
-            now = self._clock()
-            if now < release:
-                self._sleep(release - now)
-            start = self._clock()
-            jitter.append(max(0.0, start - release))
-            value: Any = Tick(k, release)
-            releases.append(release)
-            before = start
-            worst, worst_name = -1.0, ""
-            for name, stage in self.stages:
-                value = stage(value)
-                after = self._clock()
-                per_stage[name].append(after - before)
-                if after - before > worst:
-                    worst, worst_name = after - before, name
-                before = after
-            self.last_output = value
-            e2e.append(before - release)
-            cycles += 1
-            deadline = release + self.period
-            if self.gc_control and deadline - before >= self.gc_slack_s:
-                gc.collect(0)
-                collections += 1
-            if before > deadline:
-                overruns += 1
-                slowest[worst_name] = slowest.get(worst_name, 0) + 1
-                next_k = math.floor((before - t0) / self.period) + 1
-                skipped += next_k - (k + 1)
-                k = next_k
-            else:
-                k += 1
-            if until is not None and until():
-                break
+        try:
+            k = 0
+            while n_cycles is None or cycles < n_cycles:
+                release = t0 + k * self.period
+                # k * period, not release - t0: exact at the end even for a large clock offset.
+                if duration_s is not None and k * self.period >= duration_s - 1e-12:
+                    break
+                now = self._clock()
+                if now < release:
+                    self._sleep(release - now)
+                start = self._clock()
+                jitter.append(max(0.0, start - release))
+                value: Any = Tick(k, release)
+                releases.append(release)
+                before = start
+                worst, worst_name = -1.0, ""
+                for name, stage in self.stages:
+                    value = stage(value)
+                    after = self._clock()
+                    per_stage[name].append(after - before)
+                    if after - before > worst:
+                        worst, worst_name = after - before, name
+                    before = after
+                self.last_output = value
+                e2e.append(before - release)
+                cycles += 1
+                deadline = release + self.period
+                if self.gc_control and deadline - before >= self.gc_slack_s:
+                    gc.collect(0)
+                    collections += 1
+                if before > deadline:
+                    overruns += 1
+                    slowest[worst_name] = slowest.get(worst_name, 0) + 1
+                    next_k = math.floor((before - t0) / self.period) + 1
+                    skipped += next_k - (k + 1)
+                    k = next_k
+                else:
+                    k += 1
+                if until is not None and until():
+                    break
+        except KeyboardInterrupt:
+            if not stop_on_interrupt:
+                raise
+            interrupted = True
         return LoopStats(
             cycles=cycles,
             overruns=overruns,
@@ -216,4 +235,6 @@ class RealtimeLoop:
             end_to_end_samples=np.asarray(e2e, float),
             overrun_stages=slowest,
             gc_collections=collections,
+            interrupted=interrupted,
+            elapsed_s=self._clock() - t0,
         )

@@ -344,7 +344,7 @@ class SafeHand(HandInterface):
 
     def _guard_speeds(self) -> None:
         for i in np.flatnonzero(self._speed_mode & (self._speeds != 0)):
-            if self._limited_speed(i, self._speeds[i]) == 0:
+            if self._limited_speed(int(i), self._speeds[i]) == 0:
                 self._speeds[i] = 0.0
                 self.hand.set_motor_speed(MOTOR_NAMES[i], 0)
 

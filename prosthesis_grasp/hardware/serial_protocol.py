@@ -374,7 +374,7 @@ class PluggedReply:
 
 
 Reply = PositionReply | SpeedReply | CurrentReply | AnalogReply | PluggedReply
-_TRIPLES: dict[str, type[_Triple]] = {
+_TRIPLES: dict[str, type[PositionReply | SpeedReply | CurrentReply]] = {
     cls.TAG: cls for cls in (PositionReply, SpeedReply, CurrentReply)
 }
 _PLUGGED_LINE = "<?AreYouPlugged?"

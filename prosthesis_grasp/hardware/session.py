@@ -10,7 +10,18 @@ depth camera of the plant's scene; perception turns it into the fused cloud (han
 A policy is a callable ``policy(cloud, positions_rad) -> joint targets (rad, thumb, mrl,
 index)``; a policy *loader* is a callable ``loader(session) -> policy``, named on the command line
 as ``scripted`` (the default, :class:`ScriptedGraspPolicy`), ``rule_based``, ``close_at_goal``,
-``shipped`` (:mod:`prosthesis_grasp.hardware.agents`) or ``module:function``.
+``shipped`` (:mod:`prosthesis_grasp.hardware.agents`) or ``module:function``
+(:func:`resolve_policy_loader`).
+
+Loop rates: a session runs between :func:`rate_range`'s bounds. The lowest rate sends
+:data:`COMMANDS_PER_TIMEOUT` commands (and heartbeats) within the bridge's watchdog and heartbeat
+timeouts, so that one late command does not trip them; the highest is what the hand's serial link
+carries: each cycle can put one position command per motor on the 115200-baud line, beside the
+driver's keep-alive and stream switches every 500 ms (docs/MIA_HAND.md, "Serial protocol" and
+"Timing and control"). A run that trips the watchdog, loses the heartbeat or the hand, reads
+malformed frames or overruns more than ``max_overrun_fraction`` of its cycles has failed
+(:meth:`BridgeSession.failure`). Ctrl-C ends a run: the loop stops, the hand is stopped (the
+bridge holds every motor and latches) and the run's statistics are kept.
 """
 
 from __future__ import annotations
@@ -18,34 +29,52 @@ from __future__ import annotations
 import collections
 import importlib
 import itertools
+import logging
 import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_choice, check_positive, check_range
-from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.errors import ConfigError, HardwareError, UnknownNameError
+from prosthesis_grasp.hardware.driver import KEEPALIVE_PERIOD_S
 from prosthesis_grasp.hardware.mujoco_plant import TABLE_TOP_Z, MujocoHandPlant, MujocoPlantConfig
 from prosthesis_grasp.hardware.presets import preset_units
 from prosthesis_grasp.hardware.realtime import LoopStats, RealtimeLoop, Tick
-from prosthesis_grasp.hardware.serial_protocol import PositionCommand
-from prosthesis_grasp.hardware.transmission import units_to_rad
+from prosthesis_grasp.hardware.safety import Fault
+from prosthesis_grasp.hardware.serial_protocol import (
+    STREAM_CODES,
+    KeepAliveCommand,
+    PositionCommand,
+    SpeedCommand,
+    StreamCommand,
+    encode_command,
+)
+from prosthesis_grasp.hardware.transmission import MOTOR_NAMES, units_to_rad
+from prosthesis_grasp.hardware.transport import MIA_BAUD_RATE
+
+logger = logging.getLogger(__name__)
 
 __all__ = [
     "DEFAULT_POLICY",
     "HANDOVER_START_M",
+    "MAX_OVERRUN_FRACTION",
+    "MAX_RATE_HZ",
+    "RUN_FAULTS",
     "BridgeSession",
     "Observation",
     "Policy",
     "ScriptedGraspPolicy",
     "SessionConfig",
-    "load_policy",
     "load_scripted_policy",
     "match_deliveries",
+    "open_can_bus",
+    "rate_range",
+    "resolve_policy_loader",
 ]
 
 #: A policy: (fused cloud float32 (N, 5) hand frame, motor angles rad (3,)) -> targets rad (3,).
@@ -62,6 +91,35 @@ PROBE_LEVELS = 5
 #: Default start of the object's hand-over, world offset from its grasp position, m: 25 cm out
 #: along the palm normal (world +y), in the wrist camera's view (the simulator's choice).
 HANDOVER_START_M = (0.0, 0.25, 0.0)
+#: Commands (and heartbeats) a timeout must span at the lowest loop rate: one may be late or lost.
+COMMANDS_PER_TIMEOUT = 2
+#: Bytes per second of the hand's serial link: 115200 baud, 10 bits a byte (start, 8 data, stop;
+#: docs/MIA_HAND.md, "Serial protocol").
+SERIAL_BYTES_PER_S = MIA_BAUD_RATE / 10
+#: Bytes of one position command on that link (18, terminator included).
+POSITION_COMMAND_BYTES = len(encode_command(PositionCommand(MOTOR_NAMES[0], 0)))
+#: Link bytes per second of the driver's keep-alive and its stream switches, every 500 ms.
+KEEPALIVE_BYTES_PER_S = (
+    len(encode_command(KeepAliveCommand()))
+    + sum(len(encode_command(StreamCommand(stream, True))) for stream in STREAM_CODES)
+) / KEEPALIVE_PERIOD_S
+#: Highest loop rate, Hz: one position command per motor each cycle fills the rest of the link
+#: (210 Hz). Faster, commands queue up behind the serial line and arrive ever later.
+MAX_RATE_HZ = (SERIAL_BYTES_PER_S - KEEPALIVE_BYTES_PER_S) / (
+    len(MOTOR_NAMES) * POSITION_COMMAND_BYTES
+)
+#: Largest fraction of a run's cycles that may overrun their period before the run has failed.
+MAX_OVERRUN_FRACTION = 0.05
+#: Fault bits of the bridge's safety layer that make a run a failure (the stop and cancel
+#: latches are commands, clamping is the safety layer doing its work).
+RUN_FAULTS = Fault.WATCHDOG | Fault.HEARTBEAT_LOST | Fault.HAND_LOST | Fault.MALFORMED
+
+
+def rate_range(watchdog_timeout_s: float, heartbeat_timeout_s: float) -> tuple[float, float]:
+    """The loop rates (Hz) a session accepts with these bridge timeouts (s): at least
+    :data:`COMMANDS_PER_TIMEOUT` periods within the shorter timeout, at most :data:`MAX_RATE_HZ`.
+    """
+    return COMMANDS_PER_TIMEOUT / min(watchdog_timeout_s, heartbeat_timeout_s), MAX_RATE_HZ
 
 
 @dataclass(frozen=True)
@@ -72,8 +130,10 @@ class SessionConfig:
         plant: the MuJoCo hand and its object (default: ``cylinder_03`` handed over into the
             grasp from :data:`HANDOVER_START_M`, as a person would offer it).
         can_interface: python-can interface (``virtual``, ``socketcan``, ``pcan``, ...).
-        can_channel: bus channel; ``None``: a fresh virtual channel name.
-        rate_hz: loop rate, Hz.
+        can_channel: bus channel; ``None``: a fresh channel name on ``virtual``, python-can's
+            configured default on other interfaces.
+        rate_hz: loop rate, Hz, within :func:`rate_range` of the two timeouts (10-210 Hz with
+            the defaults).
         mode: EMG trigger autonomy, ``autonomous`` or ``confirm``.
         seed: seed of every random draw (EMG signal and user, perception noise and sampling).
         reach_radius_m: an object point nearer than this to the grasp point (hand frame) is in
@@ -94,6 +154,8 @@ class SessionConfig:
             to leave it. The loop, the bridge and the firmware are threads of one process:
             with CPython's default 5 ms a thread that is ready waits up to 5 ms for the GIL,
             on each hop of a command (client -> bridge -> firmware).
+        max_overrun_fraction: largest fraction of cycles that may overrun before a run has
+            failed (:meth:`BridgeSession.failure`).
     """
 
     plant: MujocoPlantConfig = field(
@@ -115,20 +177,37 @@ class SessionConfig:
     watchdog_timeout_s: float = 0.2
     heartbeat_timeout_s: float = 0.3
     switch_interval_s: float | None = 0.0005
+    max_overrun_fraction: float = MAX_OVERRUN_FRACTION
 
     def __post_init__(self) -> None:
         if not isinstance(self.plant, MujocoPlantConfig):
             raise ConfigError(f"plant must be a MujocoPlantConfig; got {type(self.plant)!r}")
         if self.plant.camera is None:
             raise ConfigError("a bridge session needs the plant's wrist camera; got camera=None")
-        check_positive("rate_hz", self.rate_hz, unit="Hz")
+        check_positive("watchdog_timeout_s", self.watchdog_timeout_s, unit="s")
+        check_positive("heartbeat_timeout_s", self.heartbeat_timeout_s, unit="s")
+        low, high = rate_range(self.watchdog_timeout_s, self.heartbeat_timeout_s)
+        if low > high:
+            raise ConfigError(
+                f"a {min(self.watchdog_timeout_s, self.heartbeat_timeout_s):g} s watchdog or "
+                f"heartbeat timeout needs a loop rate of at least {low:g} Hz, above the "
+                f"{high:g} Hz the serial link carries; timeouts must be at least "
+                f"{COMMANDS_PER_TIMEOUT / high:.3g} s"
+            )
+        rate = float(self.rate_hz)
+        if not (np.isfinite(rate) and low <= rate <= high):
+            raise ConfigError(
+                f"rate_hz must lie in [{low:g}, {high:g}] Hz with a {self.watchdog_timeout_s:g} s "
+                f"watchdog and a {self.heartbeat_timeout_s:g} s heartbeat timeout (at least "
+                f"{COMMANDS_PER_TIMEOUT} commands per timeout; at most the position commands the "
+                f"{MIA_BAUD_RATE}-baud serial link carries); got {self.rate_hz!r} Hz"
+            )
         check_choice("autonomy mode", self.mode, ("autonomous", "confirm"))
         check_range("reach_radius_m", self.reach_radius_m, 0.01, 0.5, unit="m")
         if self.reach_points < 1:
             raise ConfigError(f"reach_points must be >= 1; got {self.reach_points}")
         check_positive("approach_start_s", self.approach_start_s, unit="s", allow_zero=True)
-        check_positive("watchdog_timeout_s", self.watchdog_timeout_s, unit="s")
-        check_positive("heartbeat_timeout_s", self.heartbeat_timeout_s, unit="s")
+        check_range("max_overrun_fraction", self.max_overrun_fraction, 0.0, 1.0)
         if self.switch_interval_s is not None:
             check_range("switch_interval_s", self.switch_interval_s, 1e-5, 0.1, unit="s")
 
@@ -206,10 +285,10 @@ def load_scripted_policy(session: BridgeSession) -> Policy:
     )
 
 
-def load_policy(name: str) -> Callable[[BridgeSession], Policy]:
-    """Return a policy loader: a named one (``scripted``, ``rule_based``, ``close_at_goal``,
-    ``shipped``; :data:`~prosthesis_grasp.hardware.agents.NAMED_POLICIES`) or one imported from
-    ``module:function``.
+def resolve_policy_loader(name: str) -> Callable[[BridgeSession], Policy]:
+    """Return the policy loader a name stands for: a named one (``scripted``, ``rule_based``,
+    ``close_at_goal``, ``shipped``; :data:`~prosthesis_grasp.hardware.agents.NAMED_POLICIES`) or
+    one imported from ``module:function``.
 
     Raises:
         ConfigError: neither a known name nor of that form, or the module or function cannot be
@@ -235,6 +314,42 @@ def load_policy(name: str) -> Callable[[BridgeSession], Policy]:
     return loader
 
 
+def open_can_bus(interface: str, channel: str | None) -> Any:
+    """Open a python-can bus.
+
+    Raises:
+        UnknownNameError: python-can has no such interface (the message lists those it has).
+        HardwareError: the interface cannot open the channel (no such channel, the channel is
+            down, the adapter's driver is missing); the message says how to check.
+    """
+    import can
+
+    try:
+        return can.Bus(interface=interface, channel=channel)
+    except can.CanInterfaceNotImplementedError as exc:
+        if interface not in can.VALID_INTERFACES:
+            raise UnknownNameError(
+                f"unknown python-can interface {interface!r}; python-can accepts: "
+                f"{', '.join(sorted(can.VALID_INTERFACES))}"
+            ) from exc
+        raise HardwareError(
+            f"python-can interface {interface!r} is not usable here: {exc}"
+        ) from exc
+    except (OSError, can.CanError) as exc:
+        if interface == "socketcan":
+            name = channel or "can0"
+            hint = (
+                f"check it with `ip link show {name}` (it must exist and be UP; errno 97 means "
+                f"this kernel has no SocketCAN: `sudo modprobe can_raw`)"
+            )
+        else:
+            hint = "check that the adapter is connected and its driver installed"
+        raise HardwareError(
+            f"CAN channel {channel!r} of interface {interface!r} is not available ({exc}); "
+            f"{hint}; `--can virtual` needs no hardware"
+        ) from exc
+
+
 class BridgeSession:
     """Everything of one hardware-in-the-loop run, wired and started; :meth:`close` stops it.
 
@@ -254,8 +369,6 @@ class BridgeSession:
         config: SessionConfig | None = None,
         policy_loader: Callable[[BridgeSession], Policy] | None = None,
     ) -> None:
-        import can
-
         from prosthesis_grasp.emg import EmgTrigger, SimulatedSource, TriggerConfig, UserConfig
         from prosthesis_grasp.hardware.can_bridge import CanBridge, CanHandClient
         from prosthesis_grasp.hardware.driver import MiaSerialDriver
@@ -267,7 +380,16 @@ class BridgeSession:
 
         self.config = cfg = config or SessionConfig()
         self._closers: list[Callable[[], None]] = []
+        self._started = False
         try:
+            # The buses first: a wrong interface or channel fails before the scene is built.
+            channel = cfg.can_channel
+            if channel is None and cfg.can_interface == "virtual":
+                channel = f"bridge-{next(_channels)}"
+            self._bus_bridge = open_can_bus(cfg.can_interface, channel)
+            self._closers.append(self._bus_bridge.shutdown)
+            self._bus_client = open_can_bus(cfg.can_interface, channel)
+            self._closers.append(self._bus_client.shutdown)
             self.plant = MujocoHandPlant(cfg.plant)
             master, path = open_pty_pair()
             self.firmware = SimulatedMiaFirmware(self.plant, master, clock=time.monotonic)
@@ -276,11 +398,6 @@ class BridgeSession:
             self._closers.append(self.firmware.close)
             self.driver = MiaSerialDriver(SerialTransport(path))
             self._closers.append(self.driver.close)
-            channel = cfg.can_channel or f"bridge-{next(_channels)}"
-            self._bus_bridge = can.Bus(interface=cfg.can_interface, channel=channel)
-            self._closers.append(self._bus_bridge.shutdown)
-            self._bus_client = can.Bus(interface=cfg.can_interface, channel=channel)
-            self._closers.append(self._bus_client.shutdown)
             limits: dict[str, Any] = {"watchdog_timeout_s": cfg.watchdog_timeout_s}
             if cfg.max_slew_units_per_s is not None:
                 limits["max_slew_units_per_s"] = cfg.max_slew_units_per_s
@@ -320,13 +437,15 @@ class BridgeSession:
             raise
         self.delivery: list[tuple[float, float]] = []
         self._probe: list[tuple[float, int]] = []
-        self._started = False
         self._notified: set[str] = set()
         #: Loop times (s) at which the object was first in reach and the grasp first closed.
         self.in_reach_at: float | None = None
         self.grasp_closed_at: float | None = None
         #: Plant (physics) time at which the grasp first closed, s.
         self.grasp_closed_plant_s: float | None = None
+        #: Whether :meth:`stop_hand` confirmed the stop after an interrupted run (``None``: no
+        #: run was interrupted).
+        self.hand_stopped: bool | None = None
 
     # ------------------------------------------------------------------ lifetime
 
@@ -345,10 +464,43 @@ class BridgeSession:
         return self
 
     def close(self) -> None:
-        """Stop every thread and release every resource (idempotent)."""
+        """Stop the hand (:meth:`stop_hand`) if the session has started, then every thread, and
+        release every resource (idempotent)."""
+        if self._started and not self.bridge.safe.faults & Fault.STOPPED:
+            try:
+                self.stop_hand()
+            except Exception as exc:  # a broken bus or hand must not keep the rest open
+                logger.warning("could not stop the hand on close: %s", exc)
+        self._started = False
         closers, self._closers = self._closers, []
         for closer in closers:
             closer()
+
+    def stop_hand(self, timeout_s: float = 0.5) -> bool:
+        """Send the stop command over CAN, as a controller would: the bridge holds every motor
+        (speed 0) and latches until a reset. Wait up to ``timeout_s`` for the bridge to latch
+        and the hand's firmware to receive speed 0 for every motor.
+
+        Returns:
+            Whether both happened within ``timeout_s``.
+        """
+        sent = time.monotonic()
+        self.client.stop()
+        deadline = sent + timeout_s
+        while time.monotonic() < deadline:
+            if self.bridge.safe.faults & Fault.STOPPED and self._held_since(sent):
+                return True
+            time.sleep(0.002)
+        return False
+
+    def _held_since(self, since: float) -> bool:
+        """Whether the firmware has logged speed 0 for every motor since ``since`` (s)."""
+        held = {
+            c.motor
+            for t, c in list(self.firmware.log)
+            if t >= since and isinstance(c, SpeedCommand) and c.speed == 0
+        }
+        return held >= set(MOTOR_NAMES)
 
     def __enter__(self) -> BridgeSession:
         return self.start()
@@ -486,7 +638,11 @@ class BridgeSession:
         """Run the loop for ``duration_s`` seconds (started if needed), on the monotonic clock
         (the firmware log's), with the delivery probe as the driver stage if ``probe``, and
         the loop's garbage-collector control if ``gc_control``
-        (:class:`~prosthesis_grasp.hardware.realtime.RealtimeLoop`)."""
+        (:class:`~prosthesis_grasp.hardware.realtime.RealtimeLoop`).
+
+        Ctrl-C (``KeyboardInterrupt``) ends the loop: the hand is stopped (:meth:`stop_hand`), a
+        summary logged, and the statistics so far returned with ``interrupted`` set.
+        """
         if not self._started:
             self.start()
         stages = self.stages()
@@ -495,7 +651,58 @@ class BridgeSession:
         loop = RealtimeLoop(
             stages, rate_hz=self.config.rate_hz, clock=time.monotonic, gc_control=gc_control
         )
-        return loop.run(duration_s=duration_s)
+        stats = loop.run(duration_s=duration_s, stop_on_interrupt=True)
+        if stats.interrupted:
+            self.hand_stopped = stopped = self.stop_hand()
+            logger.warning(
+                "bridge interrupted after %d cycles (%.2f s of %g s) at %g Hz, %d overruns: %s; "
+                "faults %r",
+                stats.cycles,
+                stats.elapsed_s,
+                duration_s,
+                self.config.rate_hz,
+                stats.overruns,
+                "hand stopped (bridge latched, every motor at speed 0)"
+                if stopped
+                else "the stop was not confirmed",
+                self.bridge.safe.faults,
+            )
+        return stats
+
+    def failure(self, stats: LoopStats) -> str | None:
+        """Why a run has failed, or ``None``: the bridge's safety layer tripped its watchdog,
+        lost the controller's heartbeat or the hand, or read malformed frames
+        (:data:`RUN_FAULTS`), or more than ``max_overrun_fraction`` of the cycles overran."""
+        reasons = []
+        safe = self.bridge.safe
+        faults = safe.faults & RUN_FAULTS
+        if faults:
+            cfg = self.config
+            names = "|".join(f.name or "" for f in Fault if f & faults)
+            detail = []
+            if faults & Fault.WATCHDOG:
+                trips = safe.stats.watchdog_trips
+                detail.append(
+                    f"watchdog: no command for more than {cfg.watchdog_timeout_s:g} s, "
+                    f"{trips} trip{'' if trips == 1 else 's'}"
+                )
+            if faults & Fault.HEARTBEAT_LOST:
+                detail.append(f"no controller heartbeat for {cfg.heartbeat_timeout_s:g} s")
+            if faults & Fault.HAND_LOST:
+                detail.append("the hand stopped answering its keep-alive")
+            if faults & Fault.MALFORMED:
+                detail.append(f"{self.bridge.stats.malformed} malformed CAN frames")
+            reasons.append(f"the bridge faulted ({names}: {'; '.join(detail)})")
+        if stats.cycles and stats.overruns > self.config.max_overrun_fraction * stats.cycles:
+            slowest = max(stats.overrun_stages, key=lambda k: stats.overrun_stages[k], default="")
+            reasons.append(
+                f"{stats.overruns} of {stats.cycles} cycles ({stats.overruns / stats.cycles:.0%}) "
+                f"overran the {1e3 / self.config.rate_hz:.3g} ms period at "
+                f"{self.config.rate_hz:g} Hz (at most {self.config.max_overrun_fraction:.0%} "
+                f"may; slowest stage {slowest!r}, end-to-end median "
+                f"{stats.end_to_end.median * 1e3:.3g} ms); lower the rate"
+            )
+        return "; ".join(reasons) or None
 
 
 def match_deliveries(
@@ -538,5 +745,5 @@ def match_deliveries(
     return out
 
 
-def _is_mrl_position(command: object) -> bool:
+def _is_mrl_position(command: object) -> TypeGuard[PositionCommand]:
     return isinstance(command, PositionCommand) and command.motor == "mrl"

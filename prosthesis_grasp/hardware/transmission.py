@@ -31,7 +31,8 @@ __all__ = [
     "units_to_rad",
 ]
 
-#: Motor names in array order; the firmware's motor ids are 1, 2, 3 in this order (docs/MIA_HAND.md).
+#: Motor names in array order; the firmware's motor ids are 1, 2, 3 in this order
+#: (docs/MIA_HAND.md).
 MOTOR_NAMES: tuple[str, str, str] = ("thumb", "mrl", "index")
 #: Serial protocol motor id of each motor (docs/MIA_HAND.md: 1 thumb, 2 MRL, 3 index).
 MOTOR_IDS: dict[str, int] = {"thumb": 1, "mrl": 2, "index": 3}

@@ -122,7 +122,7 @@ def main() -> None:
         "MLP policy on proprio+task (baseline)": lambda: mlp.predict(state_obs, deterministic=True),
         "PointNet extractor forward": run_extractor,
         "PPO PointNet policy predict": lambda: model.predict(obs, deterministic=True),
-        "loaded policy predict (+VecNormalize)": lambda: loaded.predict(obs),
+        "loaded policy predict (+VecNormalize)": lambda: loaded.predict(obs, deterministic=True),
     }
     params = sum(p.numel() for p in model.policy.parameters())
     print(f"points {args.points}, repeats {args.repeats}, torch threads 1, policy params {params}")

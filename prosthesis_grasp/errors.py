@@ -41,7 +41,8 @@ class UnknownNameError(ProsthesisGraspError, KeyError):
 
 
 class ModelError(ProsthesisGraspError):
-    """A hand, object or scene model cannot be built or compiled."""
+    """A model cannot be built or loaded: a hand, object or scene model, or a trained policy
+    (its model file or its normalisation statistics)."""
 
 
 class MeshError(ProsthesisGraspError, ValueError):

@@ -4,21 +4,56 @@ It runs the shipped policy with the EMG trigger (simulated user, ``autonomous`` 
 and unseen objects next to the scripted baselines, on the report's episodes (2 seeds x 80 per
 row: the same as ``prosthesis-grasp eval --episodes 80 --seeds 2 --emg simulated``, so its
 table reproduces the README's trigger rows), one evaluation per worker process (two: one per
-core). It prints their table and writes everything into the output folder: ``REPORT.md`` (the
+core). It logs their table and writes everything into the output folder: ``REPORT.md`` (the
 table), one evaluation folder per agent and split (JSON, CSV, markdown, per-object plot),
-``episode.gif`` (scene camera beside the wrist depth image) with ``--video`` (default on) and
-``mia_presets.png``. Without a shipped policy it says so and evaluates the baselines only.
+``episode.gif`` with ``--video`` (default on) and ``mia_presets.png``. Without a shipped policy
+it says so and evaluates the baselines only.
+
+``episode.gif`` replays two episodes of the first agent's evaluation side by side: its first
+success and its first failure in evaluation order (seen split first), so the same run always
+shows the same episodes. Each panel holds the scene from a camera framing the hand and the
+object over the whole episode, the wrist camera's depth image and the fused cloud the policy
+observed (camera points and imagined hand points in two colours).
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
+import logging
+import math
 import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+import sys
+from collections.abc import Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TextIO
 
-__all__ = ["register", "run_demo"]
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    import mujoco
+
+    from prosthesis_grasp.training.evaluation import EpisodeRecord
+
+__all__ = [
+    "EpisodePanel",
+    "SceneView",
+    "choose_episodes",
+    "cloud_image",
+    "compose_panel",
+    "compose_video",
+    "frame_camera",
+    "record_panel",
+    "register",
+    "run_demo",
+    "view_box",
+    "write_gif",
+]
+
+logger = logging.getLogger(__name__)
 
 #: EMG settings of the demo: the simulated user initiates with a co-contraction, the policy
 #: closes by itself once engaged.
@@ -34,9 +69,62 @@ DEMO_SEEDS = 2
 #: Worker processes (this machine and CI have two cores); each builds its own env and renderer.
 DEMO_WORKERS = 2
 
+#: Playback speed of ``episode.gif`` relative to the simulation: an episode lasts 1-3 s, too
+#: short to follow at real time.
+VIDEO_SPEED = 0.5
+#: Seconds each panel holds its last frame before the GIF loops.
+VIDEO_HOLD_S = 1.5
+#: Scene view (width, height) in px; the depth image and the cloud share the row below it.
+SCENE_SIZE = (480, 360)
+#: Shadow map size (px) of the scene view's renderer (see :class:`SceneView`).
+SHADOW_SIZE = 1024
+#: Height (px) of a panel's title bar.
+TITLE_HEIGHT = 26
+#: Free-camera view direction of the scene view and the cloud (deg): from the table's front
+#: right corner, as the scene's own camera, 30 deg down.
+VIEW_AZIMUTH = 135.0
+VIEW_ELEVATION = -30.0
+#: Margin (m) added around the tracked points (hand origin, grasp site, fingertips, object
+#: centre) so the hand's and the object's bodies stay in frame, not only those points.
+FRAME_MARGIN = 0.06
+#: Colours (RGB) of the cloud's camera points and imagined hand points.
+OBSERVED_COLOUR = (40, 110, 200)
+IMAGINED_COLOUR = (240, 130, 20)
+#: Title bar colours of a success and a failure.
+_SUCCESS_COLOUR = (30, 130, 60)
+_FAILURE_COLOUR = (170, 40, 40)
+#: Gap (px) between panels.
+_GAP = 6
 
-def _evaluate_row(out: Path, name: str, split: str, episodes: int, seeds: int) -> dict[str, Any]:
-    """One (agent, split) evaluation of the demo, in a worker process; returns its summary."""
+
+# ------------------------------------------------------------------------------ evaluation
+class _NotATerminal:
+    """A stream that writes to another but is no terminal (``isatty()`` is false)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        return self._stream.write(text)
+
+    def flush(self) -> None:
+        self._stream.flush()
+
+    def isatty(self) -> bool:
+        return False
+
+
+def _init_worker() -> None:
+    """Start a demo worker: its stderr reads as no terminal, so the evaluations' own progress
+    bars stay off and the demo's one bar (in the main process) counts their episodes."""
+    sys.stderr = _NotATerminal(sys.stderr)
+
+
+def _evaluate_row(
+    out: Path, name: str, split: str, episodes: int, seeds: int
+) -> tuple[dict[str, Any], list[EpisodeRecord]]:
+    """One (agent, split) evaluation of the demo, in a worker process; returns its summary
+    and its episodes."""
     from prosthesis_grasp.training.evaluation import evaluate
 
     kwargs: dict[str, Any] = {} if name == "shipped" else {"baseline": name}
@@ -48,7 +136,7 @@ def _evaluate_row(out: Path, name: str, split: str, episodes: int, seeds: int) -
         env_overrides=DEMO_ENV,
         **kwargs,
     )
-    return result.summary
+    return result.summary, result.records
 
 
 def _row(name: str, split: str, s: dict[str, Any]) -> str:
@@ -63,35 +151,459 @@ def _row(name: str, split: str, s: dict[str, Any]) -> str:
     )
 
 
-def _record_video(path: Path, agent_name: str, seed: int) -> Path:
-    from prosthesis_grasp.envs.wrappers import RecordEpisode
-    from prosthesis_grasp.policies.loading import load_policy
+def choose_episodes(
+    records: Sequence[tuple[str, EpisodeRecord]],
+) -> list[tuple[str, EpisodeRecord]]:
+    """The episodes ``episode.gif`` shows: the first success and the first failure.
+
+    Args:
+        records: ``(split, record)`` in evaluation order (a seeded evaluation, so the choice
+            is the same on every run of the same arguments).
+
+    Returns:
+        ``[success, failure]``, or the one kind that exists (logged), or nothing.
+    """
+    success = next(((s, r) for s, r in records if r.is_success), None)
+    failure = next(((s, r) for s, r in records if not r.is_success), None)
+    if success is None:
+        logger.info("video: no successful episode in the evaluation; showing a failure only")
+    if failure is None:
+        logger.info("video: no failed episode in the evaluation; showing a success only")
+    return [pair for pair in (success, failure) if pair is not None]
+
+
+# ------------------------------------------------------------------------------ camera
+def _view_axes(azimuth: float, elevation: float) -> NDArray[np.float64]:
+    """Rows ``right, up, forward`` (world) of MuJoCo's free camera at these angles (deg)."""
+    az, el = math.radians(azimuth), math.radians(elevation)
+    forward = np.array(
+        [math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)], dtype=np.float64
+    )
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    return np.stack([right, up, forward])
+
+
+def frame_camera(
+    points: NDArray[np.float64],
+    fovy: float,
+    *,
+    aspect: float = SCENE_SIZE[0] / SCENE_SIZE[1],
+    margin: float = FRAME_MARGIN,
+    azimuth: float = VIEW_AZIMUTH,
+    elevation: float = VIEW_ELEVATION,
+) -> mujoco.MjvCamera:
+    """A free camera that sees every one of ``points`` (world, m) with ``margin`` around them.
+
+    It looks at the centre of their extent across the view from ``azimuth``/``elevation``,
+    from the nearest distance at which each point, ``margin`` farther out from the view's
+    axis, lies inside the vertical field of view ``fovy`` (deg) and the horizontal one at
+    ``aspect`` (width / height).
+    """
+    import mujoco
+
+    axes = _view_axes(azimuth, elevation)
+    local = points @ axes.T
+    low, high = local.min(axis=0), local.max(axis=0)
+    mid = (low + high) / 2.0
+    lookat = mid[0] * axes[0] + mid[1] * axes[1] + local[:, 2].mean() * axes[2]
+    rel = (points - lookat) @ axes.T
+    tan_v = math.tan(math.radians(fovy) / 2.0)
+    # A point at (u, v, w) (right, up, forward from the look-at point) is inside the frustum
+    # when |u| <= (d + w) tan(half width) and |v| <= (d + w) tan(half height).
+    need = np.maximum(
+        (np.abs(rel[:, 0]) + margin) / (aspect * tan_v), (np.abs(rel[:, 1]) + margin) / tan_v
+    )
+    camera = mujoco.MjvCamera()
+    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+    camera.lookat[:] = lookat
+    camera.distance = float(np.max(need - rel[:, 2]))
+    camera.azimuth = azimuth
+    camera.elevation = elevation
+    return camera
+
+
+def view_box(
+    points: NDArray[np.float64], aspect: float, margin: float = FRAME_MARGIN
+) -> tuple[NDArray[np.float64], float]:
+    """Centre (world, m) and half height (m) of an orthographic view along the scene view's
+    direction that holds ``points`` (world, m) with ``margin`` around them, at ``aspect``."""
+    axes = _view_axes(VIEW_AZIMUTH, VIEW_ELEVATION)
+    local = points @ axes.T
+    low, high = local.min(axis=0), local.max(axis=0)
+    mid = (low + high) / 2.0
+    center = mid[0] * axes[0] + mid[1] * axes[1] + local[:, 2].mean() * axes[2]
+    half = max((high[0] - low[0]) / aspect, high[1] - low[1]) / 2.0 + margin
+    return center, half
+
+
+class SceneView:
+    """Renders states of a model from a free camera at :data:`SCENE_SIZE`.
+
+    The renderer is created on the first :meth:`render`, in the process that renders (a GL
+    context does not survive a fork); it renders a copy of the model with a
+    :data:`SHADOW_SIZE` shadow map (the model's is 4096 px): the same shadows at this size, in
+    half the time with a software GL (136 against 284 ms a frame at 480 x 360).
+
+    Args:
+        model: the compiled scene.
+        camera: the view (see :func:`frame_camera`).
+    """
+
+    def __init__(self, model: mujoco.MjModel, camera: mujoco.MjvCamera) -> None:
+        import mujoco
+
+        self.model = copy.copy(model)
+        self.model.vis.quality.shadowsize = min(int(self.model.vis.quality.shadowsize), SHADOW_SIZE)
+        self.data = mujoco.MjData(self.model)
+        self.camera = camera
+        self._renderer: mujoco.Renderer | None = None
+
+    @property
+    def renderer(self) -> mujoco.Renderer:
+        """The renderer (created on first use)."""
+        import mujoco
+
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, height=SCENE_SIZE[1], width=SCENE_SIZE[0])
+        return self._renderer
+
+    def render(
+        self,
+        qpos: NDArray[np.float64],
+        mocap_pos: NDArray[np.float64],
+        mocap_quat: NDArray[np.float64],
+    ) -> NDArray[np.uint8]:
+        """The RGB image ``(height, width, 3)`` of this state (positions, then ``mj_forward``)."""
+        import mujoco
+
+        data = self.data
+        data.qpos[:] = qpos
+        data.mocap_pos[:] = mocap_pos
+        data.mocap_quat[:] = mocap_quat
+        mujoco.mj_forward(self.model, data)
+        renderer = self.renderer
+        renderer.update_scene(data, camera=self.camera)
+        # No mirror image of the hand in the table top: it reads as a second hand.
+        renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+        return renderer.render().copy()
+
+    def close(self) -> None:
+        """Release the renderer."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+# ------------------------------------------------------------------------------ pictures
+def _text(image: NDArray[np.uint8], xy: tuple[int, int], text: str, fill: tuple[int, ...]) -> None:
+    """Draw ``text`` into ``image`` (in place) with Pillow's default font."""
+    from PIL import Image, ImageDraw
+
+    canvas = Image.fromarray(image)
+    ImageDraw.Draw(canvas).text(xy, text, fill=fill)
+    image[...] = np.asarray(canvas)
+
+
+def cloud_image(
+    points: NDArray[np.floating],
+    center: NDArray[np.float64],
+    half_extent: float,
+    size: tuple[int, int],
+    *,
+    azimuth: float = VIEW_AZIMUTH,
+    elevation: float = VIEW_ELEVATION,
+) -> NDArray[np.uint8]:
+    """An orthographic picture of a fused cloud: camera points and imagined hand points.
+
+    Args:
+        points: ``(n, 5)`` world ``x, y, z`` (m) then the one-hot labels observed / imagined
+            (rows labelled ``[0, 0]`` are padding and not drawn).
+        center: world point (m) at the picture's centre.
+        half_extent: distance (m) from the centre to the picture's top and bottom edges.
+        size: ``(width, height)`` px.
+        azimuth: view direction as :func:`frame_camera`'s (deg).
+        elevation: view elevation (deg).
+    """
+    width, height = size
+    image = np.full((height, width, 3), 250, dtype=np.uint8)
+    labels = points[:, 3:5]
+    keep = labels.max(axis=1) > 0.5
+    axes = _view_axes(azimuth, elevation)
+    local = (points[keep, :3] - center) @ axes.T
+    imagined = labels[keep, 1] > 0.5
+    scale = 0.5 * height / half_extent
+    u = np.round(width / 2 + scale * local[:, 0]).astype(np.int64)
+    v = np.round(height / 2 - scale * local[:, 1]).astype(np.int64)
+    # Far points first, so nearer ones are drawn over them.
+    order = np.argsort(-local[:, 2])
+    colours = np.where(imagined[:, None], IMAGINED_COLOUR, OBSERVED_COLOUR).astype(np.uint8)
+    for du in (-1, 0, 1):
+        for dv in (-1, 0, 1):
+            uu, vv = u[order] + du, v[order] + dv
+            inside = (uu >= 0) & (uu < width) & (vv >= 0) & (vv < height)
+            image[vv[inside], uu[inside]] = colours[order][inside]
+    _text(image, (6, 4), "fused cloud", (60, 60, 60))
+    _text(image, (6, height - 28), "camera points", OBSERVED_COLOUR)
+    _text(image, (6, height - 15), "imagined hand points", IMAGINED_COLOUR)
+    return image
+
+
+def _fit(image: NDArray[np.uint8], size: tuple[int, int]) -> NDArray[np.uint8]:
+    """``image`` centred on a black canvas of ``size`` (width, height), cropped if larger."""
+    width, height = size
+    canvas = np.zeros((height, width, 3), dtype=np.uint8)
+    h, w = min(height, image.shape[0]), min(width, image.shape[1])
+    top, left = (height - h) // 2, (width - w) // 2
+    canvas[top : top + h, left : left + w] = image[:h, :w]
+    return canvas
+
+
+def compose_panel(
+    title: str,
+    success: bool,
+    scene: NDArray[np.uint8],
+    depth: NDArray[np.uint8],
+    cloud: NDArray[np.uint8],
+) -> NDArray[np.uint8]:
+    """One episode's frame: a title bar, the scene view, then the depth image and the cloud.
+
+    The panel is as wide as ``scene``; the depth image and the cloud each take half of the row
+    below it (centred, cropped if larger), as tall as the cloud.
+    """
+    width = scene.shape[1]
+    half = width // 2
+    row_height = cloud.shape[0]
+    bar = np.empty((TITLE_HEIGHT, width, 3), dtype=np.uint8)
+    bar[...] = _SUCCESS_COLOUR if success else _FAILURE_COLOUR
+    _text(bar, (8, 7), title, (255, 255, 255))
+    depth_cell = _fit(depth, (half, row_height))
+    _text(depth_cell, (6, 4), "wrist depth", (230, 230, 230))
+    row = np.concatenate([depth_cell, _fit(cloud, (width - half, row_height))], axis=1)
+    return np.concatenate([bar, scene, row], axis=0)
+
+
+def compose_video(panels: Sequence[Sequence[NDArray[np.uint8]]]) -> list[NDArray[np.uint8]]:
+    """Frames of the panels side by side, ``_GAP`` px apart; a panel with fewer frames holds
+    its last one until the longest ends.
+
+    Raises:
+        ConfigError: no panels, a panel without frames, or panels of different heights.
+    """
+    from prosthesis_grasp.errors import ConfigError
+
+    if not panels or any(len(p) == 0 for p in panels):
+        raise ConfigError(
+            f"compose_video needs at least one panel, each with a frame; got frame counts "
+            f"{[len(p) for p in panels]}"
+        )
+    heights = {p[0].shape[0] for p in panels}
+    if len(heights) != 1:
+        raise ConfigError(f"panels must be equally tall; got heights {sorted(heights)} px")
+    (height,) = heights
+    gap = np.full((height, _GAP, 3), 255, dtype=np.uint8)
+    frames = []
+    for i in range(max(len(p) for p in panels)):
+        parts: list[NDArray[np.uint8]] = []
+        for panel in panels:
+            parts += [panel[min(i, len(panel) - 1)], gap]
+        frames.append(np.concatenate(parts[:-1], axis=1))
+    return frames
+
+
+def write_gif(
+    path: Path, frames: Sequence[NDArray[np.uint8]], fps: float, *, hold_s: float = 0.0
+) -> Path:
+    """Write ``frames`` as a looping GIF shown at ``fps``: each frame ``1000 / fps`` ms
+    (rounded to GIF's 10 ms steps), the last one ``hold_s`` longer.
+
+    Raises:
+        ConfigError: no frames, ``fps`` outside 1-100 (GIF delays are 10 ms steps) or a
+            negative ``hold_s``.
+    """
+    from PIL import Image
+
+    from prosthesis_grasp.errors import ConfigError
+
+    if not frames:
+        raise ConfigError("write_gif needs at least one frame; got none")
+    if not 1.0 <= fps <= 100.0:
+        raise ConfigError(f"GIF frame rate must lie in [1, 100] frames/s; got {fps!r}")
+    if not hold_s >= 0.0:
+        raise ConfigError(f"GIF hold must be >= 0 s; got {hold_s!r}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    delay = 10 * round(100.0 / fps)
+    images = [Image.fromarray(f).quantize(256, method=Image.Quantize.FASTOCTREE) for f in frames]
+    images[0].save(
+        path,
+        save_all=True,
+        append_images=images[1:],
+        # Pillow takes milliseconds, per frame.
+        duration=[delay] * (len(images) - 1) + [delay + 10 * round(100.0 * hold_s)],
+        loop=0,
+    )
+    return path
+
+
+# ------------------------------------------------------------------------------ episodes
+@dataclass
+class EpisodePanel:
+    """One replayed episode as panel frames (see :func:`compose_panel`).
+
+    Attributes:
+        frames: one frame per control step, the reset's first.
+        outcome: the episode's outcome as the env reported it.
+        object: the object's catalog name.
+        control_hz: the env's control rate (frames per simulated second).
+    """
+
+    frames: list[NDArray[np.uint8]]
+    outcome: str
+    object: str
+    control_hz: float
+
+
+def _agent_and_env(name: str, split: str) -> tuple[Any, Any]:
+    """The agent and env of an evaluation row, built as ``evaluate`` builds them."""
     from prosthesis_grasp.training.config import load_config
+    from prosthesis_grasp.training.evaluation import BASELINE_CONFIG
     from prosthesis_grasp.training.vec import make_single_env
 
-    if agent_name == "shipped":
+    if name == "shipped":
+        import torch
+
+        from prosthesis_grasp.policies.loading import load_policy
+
         agent: Any = load_policy()
         config = load_config(agent.config_file)
-        env = make_single_env(config.env_id, {**config.env_kwargs, **DEMO_ENV})
+        torch.set_num_threads(config.torch_threads)
     else:
-        from prosthesis_grasp.envs import make_env
+        config = load_config(BASELINE_CONFIG, env_id=None)
+    env = make_single_env(config.env_id, {**config.env_kwargs, **DEMO_ENV, "split": split})
+    if name != "shipped":
         from prosthesis_grasp.policies.baselines import make_baseline
 
-        env = make_env("mia_grasp", **DEMO_ENV)
-        agent = make_baseline(agent_name, env)
-    recorder = RecordEpisode(env)
-    obs, _ = recorder.reset(seed=seed)
-    done = False
-    while not done:
-        action, _ = agent.predict(obs, deterministic=True)
-        obs, _, terminated, truncated, info = recorder.step(action)
-        done = terminated or truncated
-    print(f"video: {agent_name} on {info['object']}: {info['outcome']}")
-    saved = recorder.save(path)
-    recorder.close()
-    return saved
+        agent = make_baseline(name, env)
+    return agent, env
 
 
+def _tracked_points(base: Any) -> NDArray[np.float64]:
+    """World points (m) the scene view must keep in frame: the origins of the hand's links,
+    its grasp site, fingertips and wrist camera, and the object's centre."""
+    scene, data = base._scene, base.data
+    model = scene.model
+    bodies = [model.body(name).id for name in scene.hand_bodies] + [scene.object_body]
+    grasp = model.site(scene.prefix + base.spec_hand.grasp_site.name).id
+    return np.concatenate(
+        [
+            data.xpos[bodies],
+            data.site_xpos[[grasp, *scene.tip_sites]],
+            data.cam_xpos[[base._pipeline.camera_id]],
+        ]
+    )
+
+
+def record_panel(
+    name: str,
+    split: str,
+    reset_seed: int,
+    expected_outcome: str | None = None,
+    *,
+    max_steps: int = 10_000,
+) -> EpisodePanel:
+    """Replay one evaluation episode of agent ``name`` and draw it as panel frames.
+
+    The episode runs as ``evaluate`` ran it (same env settings, ``reset(seed=reset_seed)``,
+    deterministic actions); its states are kept, then drawn from a camera framing every
+    tracked point of the whole episode (:func:`frame_camera`). A replay whose outcome differs
+    from ``expected_outcome`` is logged as a warning.
+
+    Raises:
+        DataFormatError: the episode does not end within ``max_steps``.
+    """
+
+    from prosthesis_grasp.envs.wrappers import depth_to_rgb
+    from prosthesis_grasp.errors import DataFormatError
+
+    agent, env = _agent_and_env(name, split)
+    try:
+        base = env.unwrapped
+        obs, _ = env.reset(seed=reset_seed)
+        env.action_space.seed(reset_seed)
+        model = base._scene.model
+        pipeline = base._pipeline
+        states: list[tuple[NDArray[np.float64], ...]] = []
+        depths: list[NDArray[np.float64]] = []
+        clouds: list[NDArray[np.float64]] = []
+        tracked: list[NDArray[np.float64]] = []
+        cell = (SCENE_SIZE[0] // 2, SCENE_SIZE[0] * 3 // 8)
+
+        def keep(obs: dict[str, Any]) -> None:
+            data = base.data
+            states.append((data.qpos.copy(), data.mocap_pos.copy(), data.mocap_quat.copy()))
+            depths.append(pipeline.render_depth(data).copy())
+            pos, rot = pipeline.hand_pose(data)
+            cloud = np.array(obs["points"], dtype=np.float64)
+            if pipeline.config.frame == "hand":
+                cloud[:, :3] = pos + cloud[:, :3] @ rot.T
+            clouds.append(cloud)
+            tracked.append(_tracked_points(base))
+
+        keep(obs)
+        info: dict[str, Any] = {}
+        for _ in range(max_steps):
+            action, _ = agent.predict(obs, deterministic=True)
+            obs, _, terminated, truncated, info = env.step(action)
+            keep(obs)
+            if terminated or truncated:
+                break
+        else:
+            raise DataFormatError(
+                f"the episode reset with seed {reset_seed} did not end within {max_steps} steps"
+            )
+        outcome, obj = str(info["outcome"]), str(info["object"])
+        control_hz = float(base.metadata["render_fps"])
+    finally:
+        env.close()
+    if expected_outcome is not None and outcome != expected_outcome:
+        logger.warning(
+            "video: the replay of %s's episode (seed %d) ended %s, its evaluation %s",
+            name,
+            reset_seed,
+            outcome,
+            expected_outcome,
+        )
+    points = np.concatenate(tracked)
+    camera = frame_camera(points, float(model.vis.global_.fovy))
+    # The cloud in the same direction, orthographic, fixed over the episode so it does not jump.
+    center, half_extent = view_box(points, cell[0] / cell[1])
+    # Grey levels over the depths this episode saw (the sensor's 3-4 m range would leave the
+    # few tens of cm in front of the hand nearly white).
+    seen = np.concatenate([d[d > 0.0] for d in depths])
+    far = 1.1 * float(np.percentile(seen, 99)) if len(seen) else pipeline.config.camera.far
+    title = f"{outcome.replace('_', ' ').upper()}: {name} on {obj} ({split} objects)"
+    view = SceneView(model, camera)
+    frames = []
+    try:
+        for state, depth, cloud in zip(states, depths, clouds, strict=True):
+            picture = cloud_image(cloud, center, half_extent, cell)
+            depth_rgb = depth_to_rgb(depth, cell[1], far=far)
+            frames.append(
+                compose_panel(title, outcome == "success", view.render(*state), depth_rgb, picture)
+            )
+    finally:
+        view.close()
+    return EpisodePanel(frames=frames, outcome=outcome, object=obj, control_hz=control_hz)
+
+
+def _write_video(path: Path, panels: Sequence[EpisodePanel]) -> Path:
+    """Write the panels side by side as ``path`` at :data:`VIDEO_SPEED`."""
+    fps = VIDEO_SPEED * panels[0].control_hz
+    return write_gif(path, compose_video([p.frames for p in panels]), fps, hold_s=VIDEO_HOLD_S)
+
+
+# ------------------------------------------------------------------------------ the demo
 def run_demo(
     out: Path,
     *,
@@ -100,11 +612,15 @@ def run_demo(
     video: bool = True,
     workers: int = DEMO_WORKERS,
 ) -> list[Path]:
-    """Write the demo's outputs into ``out``; return the main files' paths.
+    """Write the demo's outputs into ``out``; return the main files' paths (the presets
+    picture, ``REPORT.md``, then ``episode.gif`` with ``video``).
 
     Raises:
         ConfigError: ``workers`` is not a positive integer.
     """
+    from tqdm import tqdm
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
     from prosthesis_grasp.errors import ConfigError
     from prosthesis_grasp.hands import mia_right
     from prosthesis_grasp.hands.render import save_preset_grid
@@ -119,26 +635,50 @@ def run_demo(
         shipped_policy_dir()
         agents.append("shipped")
     except PolicyNotFoundError as exc:
-        print(f"note: {exc}\n      evaluating the scripted baselines only")
+        logger.warning("%s; evaluating the scripted baselines only", exc)
     agents += ["rule_based", "close_at_goal"]
     jobs = [(name, split) for name in agents for split in ("seen", "unseen")]
-    # Spawned workers: each process imports MuJoCo and creates its renderer itself (a forked
+    rows: dict[tuple[str, str], str] = {}
+    video_jobs: list[tuple[str, EpisodeRecord, Future[EpisodePanel]]] = []
+    # Spawned workers: each process imports MuJoCo and creates its renderers itself (a forked
     # GL context is not usable).
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
+    with (
+        ProcessPoolExecutor(
+            max_workers=min(workers, len(jobs)), mp_context=context, initializer=_init_worker
+        ) as pool,
+        logging_redirect_tqdm(),
+        tqdm(
+            total=len(jobs) * episodes * seeds,
+            unit="episode",
+            desc="demo",
+            disable=None,  # off when not a terminal
+        ) as bar,
+    ):
         futures = {
             job: pool.submit(_evaluate_row, out, job[0], job[1], episodes, seeds) for job in jobs
         }
-        rows = []
+        first: list[tuple[str, EpisodeRecord]] = []
         for name, split in jobs:
-            rows.append(_row(name, split, futures[(name, split)].result()))
-            print(rows[-1], flush=True)
+            summary, records = futures[(name, split)].result()
+            rows[(name, split)] = _row(name, split, summary)
+            bar.update(len(records))
+            logger.info("%s", rows[(name, split)])
+            if name == agents[0]:
+                first += [(split, r) for r in records]
+            if video and name == agents[0] and split == "unseen":
+                # The first agent's rows are done: replay its chosen episodes in the workers
+                # while the other rows finish.
+                for s, r in choose_episodes(first):
+                    future = pool.submit(record_panel, name, s, r.reset_seed, r.outcome)
+                    video_jobs.append((s, r, future))
+        panels = [job.result() for *_, job in video_jobs]
     header = [
         "| agent | split | episodes | success | miss | push | drop | table | early close |"
         " timeout | time to grasp (s) |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    table = "\n".join(header + rows)
+    table = "\n".join(header + [rows[job] for job in jobs])
     report = out / "REPORT.md"
     report.write_text(
         "# prosthesis-grasp demo\n\nEMG trigger: simulated user, autonomous mode. "
@@ -147,21 +687,38 @@ def run_demo(
         f"episodes as `prosthesis-grasp eval --split SPLIT --episodes {episodes} --seeds "
         f"{seeds} --emg simulated`.\n\n{table}\n"
     )
-    print(f"\n{table}\n\nwrote {report}")
+    logger.info("wrote %s", report)
     written.append(report)
-    if video:
-        written.append(_record_video(out / "episode.gif", agents[0], seed=0))
+    if video and panels:
+        gif = _write_video(out / "episode.gif", panels)
+        for (split, record, _), panel in zip(video_jobs, panels, strict=True):
+            logger.info(
+                "video: %s on %s (%s, reset seed %d): %s",
+                agents[0],
+                panel.object,
+                split,
+                record.reset_seed,
+                panel.outcome,
+            )
+        logger.info("wrote %s", gif)
+        written.append(gif)
     return written
 
 
 def _handler(args: argparse.Namespace) -> int:
-    run_demo(
+    # Progress and notes go through logging; the CLI shows INFO unless it was set up already.
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    written = run_demo(
         args.out,
         episodes=args.episodes,
         seeds=args.seeds,
         video=args.video,
         workers=args.workers,
     )
+    report = next(p for p in written if p.name == "REPORT.md")
+    table = [line for line in report.read_text().splitlines() if line.startswith("|")]
+    print("\n".join(table))
+    print("\n".join(f"wrote {p}" for p in written))
     return 0
 
 
@@ -180,6 +737,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--video",
         action=argparse.BooleanOptionalAction,
         default=True,
-        help="record one episode as episode.gif",
+        help="replay a success and a failure side by side as episode.gif",
     )
     parser.set_defaults(handler=_handler)

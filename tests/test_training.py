@@ -18,13 +18,12 @@ import torch
 
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 from prosthesis_grasp.policies import loading
+from prosthesis_grasp.policies.baselines import make_baseline
 from prosthesis_grasp.policies.loading import PolicyNotFoundError, load_policy
 from prosthesis_grasp.training.cli import main as cli_main
 from prosthesis_grasp.training.config import load_config
-from prosthesis_grasp.training.evaluate import episode_seeds, make_baseline
-from prosthesis_grasp.training.evaluation import evaluate
+from prosthesis_grasp.training.evaluation import EVAL_FILES, episode_seeds, evaluate
 from prosthesis_grasp.training.provenance import REPO_ROOT
-from prosthesis_grasp.training.report import EVAL_FILES
 from prosthesis_grasp.training.robustness import robustness_sweep
 from prosthesis_grasp.training.train import RUN_FILES, build_model, train
 from prosthesis_grasp.training.vec import make_single_env, make_vec_env
@@ -145,7 +144,9 @@ def test_checkpoint_loads_with_its_statistics(run_dir: Path) -> None:
     env = make_single_env(config.env_id, config.env_kwargs)
     obs, _ = env.reset(seed=11)
     env.close()
-    np.testing.assert_array_equal(final.predict(obs)[0], again.predict(obs)[0])
+    np.testing.assert_array_equal(
+        final.predict(obs, deterministic=True)[0], again.predict(obs, deterministic=True)[0]
+    )
     for key in config.norm_obs_keys:
         np.testing.assert_array_equal(
             final.normalizer.obs_rms[key].var, checkpoint.normalizer.obs_rms[key].var
@@ -180,7 +181,7 @@ def test_saved_and_reloaded_policy_gives_identical_actions(tmp_path: Path) -> No
     )
     venv.close()
     reloaded = load_policy(tmp_path)
-    after = [reloaded.predict(o)[0] for o in observations]
+    after = [reloaded.predict(o, deterministic=True)[0] for o in observations]
     for a, b in zip(before, after, strict=True):
         np.testing.assert_array_equal(a, b)
     # The saved observation statistics come back and are applied.
@@ -264,7 +265,7 @@ def test_dagger_rounds_label_the_policy_states_with_the_baseline() -> None:
 
 def test_warm_start_builds_its_baselines_like_the_training_envs() -> None:
     # With the wrist action the training envs take 6 values; the demonstrating baselines must
-    # be built on such an env (they were built on a default one and sent 3).
+    # be built on such an env (a default one's baselines send 3).
     from stable_baselines3.common.vec_env import VecNormalize
 
     from prosthesis_grasp.training.warmstart import warm_start
@@ -291,7 +292,11 @@ def test_evaluation_is_deterministic_and_writes_every_output(run_dir: Path, tmp_
     ]
     for name in (*EVAL_FILES, "learning_curve.png"):
         assert (tmp_path / "a" / name).stat().st_size > 0, name
-    assert (tmp_path / "a" / "eval.json").read_text() == (tmp_path / "b" / "eval.json").read_text()
+    # The same episodes and figures; only the provenance may differ (a commit in between).
+    first, second = (json.loads((tmp_path / n / "eval.json").read_text()) for n in ("a", "b"))
+    assert {k: v for k, v in first.items() if k != "git"} == {
+        k: v for k, v in second.items() if k != "git"
+    }
     assert (tmp_path / "a" / "episodes.csv").read_bytes() == (
         tmp_path / "b" / "episodes.csv"
     ).read_bytes()
@@ -325,7 +330,7 @@ def test_robustness_sweep_writes_outputs(run_dir: Path, tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_resume_continues_from_checkpoint(tmp_path: Path) -> None:
+def test_resume_continues_from_checkpoint(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     config = load_config(
         "mia_grasp",
         overrides={
@@ -341,6 +346,18 @@ def test_resume_continues_from_checkpoint(tmp_path: Path) -> None:
     )
     first = train(config, 200, seed=1, out=tmp_path / "run")
     assert first.timesteps == 200
+    # A resume that fails to start leaves the run directory as it was.
+    before = {p: p.stat().st_mtime_ns for p in (tmp_path / "run").rglob("*") if p.is_file()}
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise RuntimeError("checkpoint unreadable")
+
+    with monkeypatch.context() as patch:
+        patch.setattr("stable_baselines3.PPO.load", broken)
+        with pytest.raises(RuntimeError, match="checkpoint unreadable"):
+            train(config, 300, seed=1, resume=tmp_path / "run")
+    after = {p: p.stat().st_mtime_ns for p in (tmp_path / "run").rglob("*") if p.is_file()}
+    assert after == before
     resumed = train(config, 300, seed=1, resume=tmp_path / "run")
     assert resumed.run_dir == tmp_path / "run"
     assert resumed.timesteps == 300

@@ -18,13 +18,14 @@ from prosthesis_grasp.training.config import (
     load_config,
     shipped_configs,
 )
-from prosthesis_grasp.training.evaluate import (
+from prosthesis_grasp.training.evaluation import (
     OUTCOMES,
     EpisodeRecord,
     episode_seeds,
     summarize,
+    write_eval_outputs,
 )
-from prosthesis_grasp.training.report import read_monitor_logs, write_eval_outputs
+from prosthesis_grasp.training.report import read_monitor_logs
 from prosthesis_grasp.training.robustness import sweep_conditions
 
 

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import logging
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +37,29 @@ def parse_overrides(items: list[str] | None) -> dict[str, Any]:
     return values
 
 
+@contextlib.contextmanager
+def _log_progress(verbose: bool) -> Iterator[None]:
+    """With ``verbose``, show the library's ``INFO`` log (each episode, each stage of a run) on
+    stderr, written above any progress bar."""
+    if not verbose:
+        yield
+        return
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    package = logging.getLogger("prosthesis_grasp")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    level = package.level
+    package.addHandler(handler)
+    package.setLevel(logging.INFO)
+    try:
+        with logging_redirect_tqdm(loggers=[package]):
+            yield
+    finally:
+        package.removeHandler(handler)
+        package.setLevel(level)
+
+
 def _train(args: argparse.Namespace) -> int:
     from prosthesis_grasp.training.config import load_config
     from prosthesis_grasp.training.train import train
@@ -45,16 +70,17 @@ def _train(args: argparse.Namespace) -> int:
     if args.vec_env is not None:
         overrides["vec_env"] = args.vec_env
     config = load_config(args.config, env_id=args.env, overrides=overrides)
-    result = train(
-        config,
-        args.timesteps,
-        args.seed,
-        args.out,
-        resume=args.resume,
-        progress_bar=not args.no_progress_bar,
-        eval_episodes=args.eval_episodes,
-        argv=list(sys.argv),
-    )
+    with _log_progress(args.verbose):
+        result = train(
+            config,
+            args.timesteps,
+            args.seed,
+            args.out,
+            resume=args.resume,
+            progress_bar=not args.no_progress_bar,
+            eval_episodes=args.eval_episodes,
+            argv=list(sys.argv),
+        )
     print(
         f"trained {result.timesteps} steps in {result.wall_time_s:.1f} s; run directory "
         f"{result.run_dir}"
@@ -80,18 +106,18 @@ def _eval(args: argparse.Namespace) -> int:
     from prosthesis_grasp.training.evaluation import evaluate
 
     out = _default_out(args, "eval")
-    result = evaluate(
-        out,
-        policy=args.policy,
-        baseline=args.baseline,
-        split=args.split,
-        episodes=args.episodes,
-        seeds=args.seeds,
-        base_seed=args.seed,
-        env_overrides=_env_overrides(args),
-        env_id=args.env_id,
-        verbose=args.verbose,
-    )
+    with _log_progress(args.verbose):
+        result = evaluate(
+            out,
+            policy=args.policy,
+            baseline=args.baseline,
+            split=args.split,
+            episodes=args.episodes,
+            seeds=args.seeds,
+            base_seed=args.seed,
+            env_overrides=_env_overrides(args),
+            env_id=args.env_id,
+        )
     print((out / "eval.md").read_text(encoding="utf-8"))
     print("wrote " + ", ".join(str(p) for p in result.files))
     return 0
@@ -101,18 +127,18 @@ def _robustness(args: argparse.Namespace) -> int:
     from prosthesis_grasp.training.robustness import robustness_sweep
 
     out = _default_out(args, "robustness")
-    robustness_sweep(
-        out,
-        policy=args.policy,
-        baseline=args.baseline,
-        split=args.split,
-        episodes=args.episodes,
-        seeds=args.seeds,
-        base_seed=args.seed,
-        noise_levels=args.noise,
-        cameras=args.cameras,
-        verbose=args.verbose,
-    )
+    with _log_progress(args.verbose):
+        robustness_sweep(
+            out,
+            policy=args.policy,
+            baseline=args.baseline,
+            split=args.split,
+            episodes=args.episodes,
+            seeds=args.seeds,
+            base_seed=args.seed,
+            noise_levels=args.noise,
+            cameras=args.cameras,
+        )
     print((out / "robustness.md").read_text(encoding="utf-8"))
     print(f"wrote {out}")
     return 0
@@ -147,7 +173,7 @@ def _add_agent_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seeds", type=int, default=3, help="evaluation seeds")
     parser.add_argument("--seed", type=int, default=0, help="base seed of the evaluation")
     parser.add_argument("--out", type=Path, default=None, help="output folder")
-    parser.add_argument("--verbose", action="store_true", help="print each episode")
+    parser.add_argument("--verbose", action="store_true", help="log each episode on stderr")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -177,6 +203,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--set", action="append", metavar="KEY=VALUE", help="override a config value (repeat)"
     )
     train.add_argument("--no-progress-bar", action="store_true", help="hide the progress bar")
+    train.add_argument(
+        "--verbose", action="store_true", help="log the warm start's and the run's stages"
+    )
     train.set_defaults(handler=_train)
 
     evaluate = subparsers.add_parser(

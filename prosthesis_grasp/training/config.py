@@ -10,19 +10,32 @@ A config file maps env ids to hyperparameter blocks::
 :func:`load_config` reads one block into a :class:`TrainConfig`; the shipped files live in
 ``prosthesis_grasp/training/configs/`` and may be named without their folder or suffix
 (``mia_grasp``).
+
+A config is validated completely when it is made, before anything is written: every key must be
+a field of :class:`TrainConfig`, every value of the field's type (checked by pydantic in strict
+mode, so ``"2"`` is not an integer and ``1`` not a boolean), then its range, then the env's
+keyword arguments against the env constructor's parameters. Numbers that YAML 1.1 reads as
+strings (``3e-4``, ``1e5``: PyYAML's float pattern needs a dot) are read as numbers.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
+import inspect
+import re
+import types
+import typing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, create_model
 
 from prosthesis_grasp._checks import check_choice, check_positive, check_range
+from prosthesis_grasp._paths import resource_dir
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 
 __all__ = [
@@ -30,35 +43,133 @@ __all__ = [
     "DEFAULT_ENV_ID",
     "VEC_ENVS",
     "TrainConfig",
+    "check_env_kwargs",
     "config_path",
+    "env_kwarg_names",
     "load_config",
     "shipped_configs",
 ]
 
 #: Folder of the shipped YAML configs.
-CONFIG_DIR = Path(__file__).resolve().parent / "configs"
+CONFIG_DIR = resource_dir("prosthesis_grasp.training", "configs")
 #: The grasp environment's registered id.
 DEFAULT_ENV_ID = "prosthesis_grasp/MiaGrasp-v0"
 #: Vectorised env kinds: ``dummy`` steps the envs in turn in this process, ``subproc`` runs one
 #: process per env.
 VEC_ENVS = ("dummy", "subproc")
+#: Keyword arguments ``gymnasium.make`` takes itself, besides the env constructor's.
+MAKE_KEYWORDS = ("max_episode_steps", "disable_env_checker")
+
+#: A decimal or exponent number written as text (YAML 1.1 leaves ``3e-4`` a string).
+_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 
-def _int_tuple(name: str, values: Sequence[int]) -> tuple[int, ...]:
-    if isinstance(values, str | bytes) or not isinstance(values, Sequence):
-        raise ConfigError(f"{name} must be a list of positive integers; got {values!r}")
-    out = tuple(values)
-    if not out or not all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in out):
+def _yaml_number(value: object) -> object:
+    """Read a number that YAML 1.1 left as a string as a float; leave anything else to the
+    type check (which refuses other strings)."""
+    if isinstance(value, str) and _NUMBER.fullmatch(value.strip()):
+        return float(value)
+    return value
+
+
+_Float = Annotated[float, BeforeValidator(_yaml_number)]
+
+_SINGULAR = {int: "an integer", float: "a number", bool: "true or false", str: "a string"}
+_PLURAL = {int: "integers", float: "numbers", bool: "booleans", str: "strings"}
+
+
+def _describe(hint: Any, *, plural: bool = False) -> str:
+    """Say in words what a field's type accepts (``a list of integers``)."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (types.UnionType, typing.Union):
+        kinds = [_describe(a, plural=plural) for a in args if a is not type(None)]
+        return " or ".join(kinds) + (" or null" if type(None) in args else "")
+    if origin is tuple:
+        return ("lists" if plural else "a list") + " of " + _describe(args[0], plural=True)
+    if origin is Mapping:
+        return "mappings" if plural else "a mapping with string keys"
+    names = _PLURAL if plural else _SINGULAR
+    return names.get(hint, getattr(hint, "__name__", str(hint)))
+
+
+def _where(loc: Sequence[int | str]) -> str:
+    """Name the part of a value an error is about (``item 1``, ``key 3 of item 0``)."""
+    parts = []
+    for i, part in enumerate(loc):
+        if part == "[key]":
+            continue
+        is_key = i + 1 < len(loc) and loc[i + 1] == "[key]"
+        parts.append(f"{'key' if is_key else 'item'} {part!r}")
+    return " of ".join(reversed(parts))
+
+
+def _a(noun: str) -> str:
+    """``noun`` with its indefinite article (``an int``, ``a str``)."""
+    return f"{'an' if noun[:1].lower() in 'aeiou' else 'a'} {noun}"
+
+
+def _int_tuple(name: str, values: tuple[int, ...]) -> tuple[int, ...]:
+    if not values or not all(v > 0 for v in values):
         raise ConfigError(f"{name} must be a non-empty list of positive integers; got {values!r}")
-    return out
+    return values
 
 
 def _positive_int(name: str, value: int, *, allow_zero: bool = False) -> int:
     low = 0 if allow_zero else 1
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+    if value < low:
         what = "a non-negative" if allow_zero else "a positive"
         raise ConfigError(f"{name} must be {what} integer; got {value!r}")
     return value
+
+
+def env_kwarg_names(env_id: str) -> tuple[str, ...] | None:
+    """Return the keyword arguments ``gymnasium.make(env_id, ...)`` accepts.
+
+    Those are the named parameters of the env's constructor (its registered entry point) and
+    :data:`MAKE_KEYWORDS`. ``None`` when any name is accepted (the constructor takes
+    ``**kwargs``) or the id is not registered in this process (an id of another package, which
+    ``gymnasium.make`` imports itself).
+
+    Raises:
+        UnknownNameError: an id in the ``prosthesis_grasp/`` namespace that does not exist
+            (lists those that do).
+    """
+    import gymnasium as gym
+    from gymnasium.envs.registration import load_env_creator
+
+    if env_id.startswith("prosthesis_grasp/"):
+        from prosthesis_grasp._registration import register_envs
+
+        register_envs()
+        registered = [k for k in gym.registry if k.startswith("prosthesis_grasp/")]
+        check_choice("env id", env_id, registered)
+    spec = gym.registry.get(env_id)
+    if spec is None or spec.entry_point is None:
+        return None
+    entry = spec.entry_point
+    creator = load_env_creator(entry) if isinstance(entry, str) else entry
+    params = inspect.signature(creator).parameters.values()
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+        return None
+    named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
+    return tuple(p.name for p in params if p.kind in named) + MAKE_KEYWORDS
+
+
+def check_env_kwargs(env_id: str, kwargs: Mapping[str, Any], what: str = "env_kwargs") -> None:
+    """Refuse keyword arguments the env ``env_id`` does not take (see :func:`env_kwarg_names`).
+
+    Raises:
+        ConfigError: a name the env's constructor has no parameter of; lists those it has.
+        UnknownNameError: no such env id in the ``prosthesis_grasp/`` namespace.
+    """
+    names = env_kwarg_names(env_id)
+    if names is None:
+        return
+    unknown = sorted(set(kwargs) - set(names))
+    if unknown:
+        raise ConfigError(
+            f"unknown {what} key(s) {unknown} for {env_id}; accepted keys are: {', '.join(names)}"
+        )
 
 
 @dataclass(frozen=True)
@@ -108,6 +219,13 @@ class TrainConfig:
             envs, the baseline labels the states it visits, the policy is refitted on all
             labels (0: behaviour cloning only).
         warm_start_dagger_steps: env steps (summed over envs) of each DAgger round.
+
+    Raises:
+        ConfigError: a value of the wrong type (the message names the key, the value and the
+            type expected; every such key at once), out of range, or an env keyword argument
+            the env does not take.
+        UnknownNameError: an unknown vec_env kind, warm-start baseline or
+            ``prosthesis_grasp/`` env id.
     """
 
     env_id: str = DEFAULT_ENV_ID
@@ -146,25 +264,14 @@ class TrainConfig:
     warm_start_dagger_steps: int = 0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.env_id, str) or not self.env_id:
+        for name, value in _check_types(self).items():
+            object.__setattr__(self, name, value)
+        if not self.env_id:
             raise ConfigError(f"env_id must be a non-empty string; got {self.env_id!r}")
-        if not isinstance(self.env_kwargs, Mapping):
-            raise ConfigError(f"env_kwargs must be a mapping; got {self.env_kwargs!r}")
         object.__setattr__(self, "env_kwargs", dict(self.env_kwargs))
-        variants = self.env_variants
-        if (
-            isinstance(variants, Mapping | str | bytes)
-            or not isinstance(variants, Sequence)
-            or not all(isinstance(v, Mapping) for v in variants)
-        ):
-            raise ConfigError(f"env_variants must be a list of mappings; got {variants!r}")
-        object.__setattr__(self, "env_variants", tuple(dict(v) for v in variants))
+        object.__setattr__(self, "env_variants", tuple(dict(v) for v in self.env_variants))
         _positive_int("n_envs", self.n_envs)
         check_choice("vec_env kind", self.vec_env, VEC_ENVS)
-        keys = self.norm_obs_keys
-        if isinstance(keys, str) or not all(isinstance(k, str) for k in keys):
-            raise ConfigError(f"norm_obs_keys must be a list of Dict keys; got {keys!r}")
-        object.__setattr__(self, "norm_obs_keys", tuple(keys))
         if "points" in self.norm_obs_keys:
             raise ConfigError(
                 f"norm_obs_keys must not hold 'points' (the extractor reads its label channel "
@@ -192,7 +299,7 @@ class TrainConfig:
             check_positive("target_kl", self.target_kl)
         check_range("log_std_init", self.log_std_init, -5.0, 2.0)
         for name in ("net_arch_pi", "net_arch_vf", "point_hidden", "state_hidden"):
-            object.__setattr__(self, name, _int_tuple(name, getattr(self, name)))
+            _int_tuple(name, getattr(self, name))
         _positive_int("checkpoint_freq", self.checkpoint_freq)
         _positive_int("eval_episodes", self.eval_episodes, allow_zero=True)
         _positive_int("eval_seeds", self.eval_seeds)
@@ -215,6 +322,9 @@ class TrainConfig:
                     f"warm_start_steps must be at least n_envs = {self.n_envs} with a "
                     f"warm-start baseline; got {self.warm_start_steps}"
                 )
+        check_env_kwargs(self.env_id, self.env_kwargs)
+        for i, variant in enumerate(self.env_variants):
+            check_env_kwargs(self.env_id, variant, f"env_variants[{i}]")
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> TrainConfig:
@@ -226,15 +336,12 @@ class TrainConfig:
         if not isinstance(values, Mapping):
             raise ConfigError(f"a config block must be a mapping; got {values!r}")
         names = [f.name for f in dataclasses.fields(cls)]
-        unknown = sorted(set(values) - set(names))
+        unknown = sorted(map(str, set(values) - set(names)))
         if unknown:
             raise ConfigError(
                 f"unknown config key(s) {unknown}; accepted keys are: {', '.join(names)}"
             )
-        converted: dict[str, Any] = {
-            key: tuple(value) if isinstance(value, list) else value for key, value in values.items()
-        }
-        return cls(**converted)
+        return cls(**values)
 
     def to_dict(self) -> dict[str, Any]:
         """Return the config as plain YAML-friendly values (lists, dicts, numbers)."""
@@ -251,6 +358,67 @@ class TrainConfig:
     def replace(self, **changes: Any) -> TrainConfig:
         """Return a copy with ``changes`` applied (and validated)."""
         return dataclasses.replace(self, **changes)
+
+
+@functools.cache
+def _hints() -> dict[str, Any]:
+    """The resolved type of every field of :class:`TrainConfig`."""
+    return typing.get_type_hints(TrainConfig)
+
+
+@functools.cache
+def _schema() -> type[BaseModel]:
+    """A strict pydantic model of :class:`TrainConfig`'s fields (floats also read from text)."""
+
+    def schema_type(hint: Any) -> Any:
+        if hint is float:
+            return _Float
+        if typing.get_origin(hint) is types.UnionType and float in typing.get_args(hint):
+            return _Float | None
+        return hint
+
+    definitions: dict[str, Any] = {
+        name: (schema_type(hint), ...) for name, hint in _hints().items()
+    }
+    model: type[BaseModel] = create_model(
+        "TrainConfigValues", __config__=ConfigDict(strict=True, extra="forbid"), **definitions
+    )
+    return model
+
+
+def _check_types(config: TrainConfig) -> dict[str, Any]:
+    """Return the fields' values checked against their types (lists as tuples, numbers written
+    as text as floats).
+
+    Raises:
+        ConfigError: naming every key whose value has the wrong type, its value and the type
+            expected.
+    """
+    hints = _hints()
+    values: dict[str, Any] = {}
+    for name, hint in hints.items():
+        value = getattr(config, name)
+        if typing.get_origin(hint) is tuple and isinstance(value, list):
+            value = tuple(value)
+        values[name] = value
+    try:
+        checked = _schema().model_validate(values)
+    except ValidationError as exc:
+        problems: dict[str, str] = {}
+        for error in exc.errors():
+            name = str(error["loc"][0])
+            if name in problems:
+                continue
+            value = getattr(config, name)
+            message = f"{name} must be {_describe(hints[name])}; got {value!r}"
+            if len(error["loc"]) > 1:
+                part = error["input"]
+                message += f" ({_where(error['loc'][1:])} is {_a(type(part).__name__)} {part!r})"
+            else:
+                message += f" ({_a(type(value).__name__)})"
+            problems[name] = message
+        raise ConfigError("; ".join(problems.values())) from None
+    return {name: getattr(checked, name) for name in hints}
 
 
 def shipped_configs() -> list[str]:

@@ -1,42 +1,50 @@
-"""Evaluation reports: JSON, CSV, a markdown table, plots (learning curve, per-object success)."""
+"""Report tables and plots: markdown tables, the learning curve, per-object success bars.
+
+:func:`markdown_table` is the one table writer of the package's reports (evaluation,
+robustness, the demo); the evaluation's JSON and CSV are written by
+:func:`~prosthesis_grasp.training.evaluation.write_eval_outputs`.
+"""
 
 from __future__ import annotations
 
 import csv
 import json
-import math
-from collections.abc import Mapping, Sequence
-from dataclasses import fields
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-from prosthesis_grasp.errors import DataFormatError
-from prosthesis_grasp.training.evaluate import EpisodeRecord
+from prosthesis_grasp.errors import ConfigError, DataFormatError
 
 __all__ = [
-    "EVAL_FILES",
     "markdown_report",
+    "markdown_table",
     "plot_learning_curve",
     "plot_per_object",
     "read_monitor_logs",
-    "write_eval_outputs",
 ]
 
-#: Files :func:`write_eval_outputs` always writes (the learning curve only for a trained run).
-EVAL_FILES = ("eval.json", "episodes.csv", "eval.md", "per_object.png")
 
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> list[str]:
+    """Return the lines of a markdown table: the header, its rule, one line per row.
 
-def _clean(value: Any) -> Any:
-    """Replace NaN / infinity by ``None`` so that the JSON is standard."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, Mapping):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
-    return value
+    Cells are written with ``str``; format numbers before.
+
+    Raises:
+        ConfigError: a row with another number of cells than the header.
+    """
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for row in rows:
+        cells = [str(cell) for cell in row]
+        if len(cells) != len(header):
+            raise ConfigError(
+                f"a table row must have {len(header)} cells ({', '.join(header)}); got "
+                f"{len(cells)}: {cells}"
+            )
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
 
 
 def _pct(value: float | None) -> str:
@@ -54,7 +62,7 @@ def markdown_report(meta: Mapping[str, Any], summary: Mapping[str, Any]) -> str:
 
     Args:
         meta: what was evaluated (``policy``, ``split``, ``env_id``, ``env_kwargs``, seeds).
-        summary: the output of :func:`~prosthesis_grasp.training.evaluate.summarize`.
+        summary: the output of :func:`~prosthesis_grasp.training.evaluation.summarize`.
     """
     success = summary["success"]
     lines = [
@@ -64,33 +72,45 @@ def markdown_report(meta: Mapping[str, Any], summary: Mapping[str, Any]) -> str:
         f" {summary['episodes'] // max(summary['seeds'], 1)} episodes x {summary['seeds']} seeds"
         f" (base seed {meta['base_seed']}).",
         "",
-        "| policy | split | success (mean +/- std over seeds) | time to grasp | episodes |",
-        "|---|---|---|---|---|",
-        f"| {meta['policy']} | {meta['split']} | "
-        f"{_pct(success['mean'])} +/- {_pct(success['std'])} | "
-        f"{_seconds(summary['time_to_grasp'])} | {summary['episodes']} |",
+        *markdown_table(
+            ("policy", "split", "success (mean +/- std over seeds)", "time to grasp", "episodes"),
+            [
+                (
+                    meta["policy"],
+                    meta["split"],
+                    f"{_pct(success['mean'])} +/- {_pct(success['std'])}",
+                    _seconds(summary["time_to_grasp"]),
+                    summary["episodes"],
+                )
+            ],
+        ),
         "",
         "## Outcomes",
         "",
-        "| outcome | fraction |",
-        "|---|---|",
-    ]
-    lines += [f"| {name} | {_pct(frac)} |" for name, frac in summary["outcomes"].items()]
-    lines += ["", "## Per category", "", "| category | episodes | success |", "|---|---|---|"]
-    lines += [
-        f"| {name} | {row['episodes']} | {_pct(row['success_rate'])} |"
-        for name, row in summary["per_category"].items()
-    ]
-    lines += [
+        *markdown_table(
+            ("outcome", "fraction"),
+            [(name, _pct(frac)) for name, frac in summary["outcomes"].items()],
+        ),
+        "",
+        "## Per category",
+        "",
+        *markdown_table(
+            ("category", "episodes", "success"),
+            [
+                (name, row["episodes"], _pct(row["success_rate"]))
+                for name, row in summary["per_category"].items()
+            ],
+        ),
         "",
         "## Per object",
         "",
-        "| object | category | episodes | success |",
-        "|---|---|---|---|",
-    ]
-    lines += [
-        f"| {name} | {row['category']} | {row['episodes']} | {_pct(row['success_rate'])} |"
-        for name, row in summary["per_object"].items()
+        *markdown_table(
+            ("object", "category", "episodes", "success"),
+            [
+                (name, row["category"], row["episodes"], _pct(row["success_rate"]))
+                for name, row in summary["per_object"].items()
+            ],
+        ),
     ]
     return "\n".join(lines) + "\n"
 
@@ -120,7 +140,7 @@ def plot_per_object(summary: Mapping[str, Any], path: Path, title: str) -> Path:
     return path
 
 
-def read_monitor_logs(monitor_dir: Path) -> dict[str, np.ndarray]:
+def read_monitor_logs(monitor_dir: Path) -> dict[str, NDArray[np.float64]]:
     """Read every ``*.monitor.csv`` in ``monitor_dir`` into arrays ordered by wall time.
 
     Returns:
@@ -164,7 +184,7 @@ def read_monitor_logs(monitor_dir: Path) -> dict[str, np.ndarray]:
     }
 
 
-def _rolling_mean(values: np.ndarray, window: int) -> np.ndarray:
+def _rolling_mean(values: NDArray[np.float64], window: int) -> NDArray[np.float64]:
     if len(values) == 0:
         return values
     window = max(1, min(window, len(values)))
@@ -199,44 +219,3 @@ def plot_learning_curve(monitor_dir: Path, path: Path, window: int = 50) -> Path
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
-
-
-def write_eval_outputs(
-    out: Path,
-    meta: Mapping[str, Any],
-    records: Sequence[EpisodeRecord],
-    summary: Mapping[str, Any],
-    *,
-    monitor_dir: Path | None = None,
-) -> list[Path]:
-    """Write ``eval.json``, ``episodes.csv``, ``eval.md``, ``per_object.png`` into ``out``.
-
-    With ``monitor_dir`` (a trained run's episode logs) also ``learning_curve.png``.
-
-    Returns:
-        the written paths.
-    """
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    report = {**meta, "summary": summary, "episodes": [r.to_dict() for r in records]}
-    json_path = out / "eval.json"
-    json_path.write_text(
-        json.dumps(_clean(report), indent=2, allow_nan=False) + "\n", encoding="utf-8"
-    )
-    written.append(json_path)
-    csv_path = out / "episodes.csv"
-    names = [f.name for f in fields(EpisodeRecord)]
-    with csv_path.open("w", encoding="utf-8", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=names)
-        writer.writeheader()
-        for record in records:
-            writer.writerow({k: ("" if v is None else v) for k, v in record.to_dict().items()})
-    written.append(csv_path)
-    md_path = out / "eval.md"
-    md_path.write_text(markdown_report(meta, summary), encoding="utf-8")
-    written.append(md_path)
-    title = f"{meta['policy']}: per-object success ({meta['split']})"
-    written.append(plot_per_object(summary, out / "per_object.png", title))
-    if monitor_dir is not None:
-        written.append(plot_learning_curve(monitor_dir, out / "learning_curve.png"))
-    return written

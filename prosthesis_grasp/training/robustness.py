@@ -4,18 +4,24 @@ from __future__ import annotations
 
 import csv
 import json
+import logging
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from tqdm import tqdm
+
 from prosthesis_grasp._checks import check_range
 from prosthesis_grasp.training.evaluation import EvalResult, evaluate
+from prosthesis_grasp.training.report import markdown_table
 
 __all__ = ["DEFAULT_CAMERAS", "DEFAULT_NOISE_LEVELS", "robustness_sweep", "sweep_conditions"]
 
+logger = logging.getLogger(__name__)
+
 #: Noise levels of the sweep, as fractions (the env's ``obs_noise`` / ``action_noise``).
 DEFAULT_NOISE_LEVELS = (0.0, 0.02, 0.05, 0.10)
-#: Camera presets of the sweep (seed 004, Table 4.2).
+#: Camera presets of the sweep: the wrist depth cameras of docs/MIA_HAND.md.
 DEFAULT_CAMERAS = ("realsense_d415", "picoflexx")
 
 
@@ -52,22 +58,22 @@ def robustness_sweep(
     base_seed: int = 0,
     noise_levels: Sequence[float] = DEFAULT_NOISE_LEVELS,
     cameras: Sequence[str] = DEFAULT_CAMERAS,
-    verbose: bool = False,
 ) -> dict[str, EvalResult]:
     """Evaluate one agent under every condition of :func:`sweep_conditions`.
 
     Each condition's full evaluation goes to ``out/<label>/`` (the files of
     :func:`~prosthesis_grasp.training.evaluation.evaluate`); ``out/robustness.json``,
     ``robustness.csv``, ``robustness.md`` and ``robustness.png`` compare them (success mean +/-
-    std over seeds).
+    std over seeds). A progress bar counts the conditions on a terminal; each condition is
+    logged at ``INFO`` level.
 
     Returns:
         each condition's result, by label.
     """
     results: dict[str, EvalResult] = {}
-    for label, overrides in sweep_conditions(noise_levels, cameras):
-        if verbose:
-            print(f"condition {label}", flush=True)
+    conditions = sweep_conditions(noise_levels, cameras)
+    for label, overrides in tqdm(conditions, desc="robustness", unit="condition", disable=None):
+        logger.info("robustness condition %s", label)
         results[label] = evaluate(
             out / label.replace("=", "_"),
             policy=policy,
@@ -105,20 +111,24 @@ def robustness_sweep(
         writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows({k: ("" if v is None else v) for k, v in row.items()} for row in rows)
+    table = markdown_table(
+        ("condition", "success (mean +/- std over seeds)", "time to grasp (s)"),
+        [
+            (
+                row["condition"],
+                f"{100 * row['success_mean']:.1f} +/- {100 * row['success_std']:.1f} %",
+                "n/a" if row["time_to_grasp_mean"] is None else f"{row['time_to_grasp_mean']:.2f}",
+            )
+            for row in rows
+        ],
+    )
     lines = [
         f"# Robustness: {header['policy']} on {split} objects",
         "",
         f"{episodes} episodes x {seeds} seeds per condition (base seed {base_seed}).",
         "",
-        "| condition | success (mean +/- std over seeds) | time to grasp (s) |",
-        "|---|---|---|",
+        *table,
     ]
-    for row in rows:
-        ttg = row["time_to_grasp_mean"]
-        lines.append(
-            f"| {row['condition']} | {100 * row['success_mean']:.1f} +/- "
-            f"{100 * row['success_std']:.1f} % | {'n/a' if ttg is None else f'{ttg:.2f}'} |"
-        )
     (out / "robustness.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     _plot(rows, out / "robustness.png", f"{header['policy']} ({split})")
     return results

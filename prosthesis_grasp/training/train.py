@@ -13,12 +13,18 @@ A run directory holds::
     learning_curve.png episode return and success rate against env steps
     train.json         steps done, wall time (s), steps per second
     eval/seen/         the evaluation at the end of training (see ``evaluation.evaluate``)
+
+A run that fails to start (an env that cannot be built, an error or Ctrl-C in the warm start)
+leaves no run directory behind (an empty ``--out`` folder stays empty), so a retry can use the
+same ``--out``; once PPO has begun, the directory and its checkpoints stay for ``--resume``.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import re
+import shutil
 import sys
 import time
 from dataclasses import dataclass
@@ -35,6 +41,8 @@ from prosthesis_grasp.training.provenance import git_info, library_versions
 from prosthesis_grasp.training.vec import make_vec_env
 
 __all__ = ["RUN_FILES", "TrainResult", "build_model", "new_run_dir", "train"]
+
+logger = logging.getLogger(__name__)
 
 #: Files every finished run directory holds.
 RUN_FILES = ("config.yaml", "args.json", "git.json", MODEL_FILE, "train.json")
@@ -133,6 +141,82 @@ def _write_json(path: Path, data: Any) -> None:
     path.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
 
 
+@dataclass(frozen=True)
+class _FreshRunDir:
+    """A new run directory, and what to remove should the run fail to start.
+
+    Attributes:
+        path: the run directory.
+        created: the outermost folder this run created (``path`` or a missing parent of it);
+            ``None`` when ``path`` existed (empty) before.
+    """
+
+    path: Path
+    created: Path | None
+
+    @classmethod
+    def create(cls, path: Path) -> _FreshRunDir:
+        """Make ``path`` (which must not exist, or be an empty folder).
+
+        Raises:
+            ConfigError: ``path`` is a file or a folder that is not empty.
+        """
+        if path.exists() and not path.is_dir():
+            raise ConfigError(f"run directory {str(path)!r} is a file; give a folder as --out")
+        if path.exists() and any(path.iterdir()):
+            raise ConfigError(
+                f"run directory {str(path)!r} exists and is not empty; give a new --out or "
+                "--resume it"
+            )
+        created: Path | None = None
+        if not path.exists():
+            created = path
+            while not created.parent.exists():
+                created = created.parent
+        path.mkdir(parents=True, exist_ok=True)
+        return cls(path, created)
+
+    def discard(self) -> None:
+        """Remove what the failed start wrote: the folders it created, or the contents of the
+        folder that was empty."""
+        logger.info("the run did not start; removing what it wrote in %s", self.path)
+        if self.created is not None:
+            shutil.rmtree(self.created, ignore_errors=True)
+            return
+        for child in self.path.iterdir():
+            if child.is_dir() and not child.is_symlink():
+                shutil.rmtree(child, ignore_errors=True)
+            else:
+                child.unlink(missing_ok=True)
+
+
+def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
+    """Imitate the config's baseline (see :mod:`~prosthesis_grasp.training.warmstart`); write
+    ``warm_start.json`` and the imitation as checkpoint 0, against which PPO's fine-tuning is
+    judged."""
+    from prosthesis_grasp.training.warmstart import warm_start
+
+    assert config.warm_start_baseline is not None
+    figures = warm_start(
+        model,
+        venv,
+        config.warm_start_baseline,
+        config.warm_start_steps,
+        config.warm_start_epochs,
+        config.batch_size,
+        config.gamma,
+        config.env_id,
+        config.env_kwargs,
+        dagger_rounds=config.warm_start_dagger_rounds,
+        dagger_steps=config.warm_start_dagger_steps,
+    )
+    _write_json(run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures})
+    (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
+    model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
+    if config.normalize:
+        venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
+
+
 def train(
     config: TrainConfig,
     timesteps: int,
@@ -162,8 +246,8 @@ def train(
         argv: the command line to record (default ``sys.argv``).
 
     Raises:
-        ConfigError: bad step count, a non-empty ``out``, or a config that differs from the
-            resumed run's.
+        ConfigError: bad step count, an ``out`` that is a file or a non-empty folder, or a
+            config that differs from the resumed run's.
         PolicyNotFoundError: nothing to resume from.
     """
     import torch
@@ -173,8 +257,8 @@ def train(
 
     if isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1:
         raise ConfigError(f"timesteps must be a positive integer; got {timesteps!r}")
-    torch.set_num_threads(config.torch_threads)
     checkpoint = norm_checkpoint = None
+    fresh: _FreshRunDir | None = None
     if resume is not None:
         run_dir, checkpoint, norm_checkpoint = _resume_point(Path(resume))
         previous = load_config(run_dir / "config.yaml")
@@ -185,15 +269,8 @@ def train(
             )
     else:
         run_dir = Path(out) if out is not None else new_run_dir(runs_root, config, seed)
-        if run_dir.exists() and any(run_dir.iterdir()):
-            raise ConfigError(
-                f"run directory {str(run_dir)!r} exists and is not empty; give a new --out or "
-                "--resume it"
-            )
-        run_dir.mkdir(parents=True, exist_ok=True)
-        (run_dir / "config.yaml").write_text(
-            yaml.safe_dump({config.env_id: config.to_dict()}, sort_keys=False), encoding="utf-8"
-        )
+        fresh = _FreshRunDir.create(run_dir)
+    torch.set_num_threads(config.torch_threads)
     args = {
         "timesteps": timesteps,
         "seed": seed,
@@ -203,88 +280,82 @@ def train(
         "argv": list(sys.argv if argv is None else argv),
         "versions": library_versions(),
     }
-    _write_json(run_dir / ("args.json" if checkpoint is None else "args_resume.json"), args)
-    _write_json(run_dir / "git.json", git_info())
-
-    venv = make_vec_env(
-        config.env_id,
-        config.env_kwargs,
-        config.n_envs,
-        config.vec_env,
-        run_dir / "monitor",
-        append=checkpoint is not None,
-        variants=config.env_variants,
-    )
+    # The code's commit as the run starts (the checkout may move on while it trains).
+    git = git_info()
+    started = False
     try:
-        if config.normalize:
-            if norm_checkpoint is not None:
-                venv = VecNormalize.load(str(norm_checkpoint), venv)
-                venv.training = True
+        if fresh is not None:
+            (run_dir / "config.yaml").write_text(
+                yaml.safe_dump({config.env_id: config.to_dict()}, sort_keys=False),
+                encoding="utf-8",
+            )
+        venv = make_vec_env(
+            config.env_id,
+            config.env_kwargs,
+            config.n_envs,
+            config.vec_env,
+            run_dir / "monitor",
+            append=checkpoint is not None,
+            variants=config.env_variants,
+        )
+        try:
+            if config.normalize:
+                if norm_checkpoint is not None:
+                    venv = VecNormalize.load(str(norm_checkpoint), venv)
+                    venv.training = True
+                else:
+                    venv = VecNormalize(
+                        venv,
+                        norm_obs=bool(config.norm_obs_keys),
+                        norm_reward=config.norm_reward,
+                        norm_obs_keys=list(config.norm_obs_keys) or None,
+                        clip_obs=config.clip_obs,
+                        gamma=config.gamma,
+                    )
+            if checkpoint is not None:
+                model = PPO.load(
+                    checkpoint, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb")
+                )
             else:
-                venv = VecNormalize(
-                    venv,
-                    norm_obs=bool(config.norm_obs_keys),
-                    norm_reward=config.norm_reward,
-                    norm_obs_keys=list(config.norm_obs_keys) or None,
-                    clip_obs=config.clip_obs,
-                    gamma=config.gamma,
+                model = build_model(config, venv, seed, run_dir / "tb")
+                if config.warm_start_baseline is not None:
+                    _warm_start(model, venv, config, run_dir)
+            remaining = timesteps - int(model.num_timesteps)
+            if remaining < 1:
+                raise ConfigError(
+                    f"the checkpoint {checkpoint} already holds {model.num_timesteps} steps; "
+                    f"give --timesteps above that (got {timesteps})"
                 )
-        if checkpoint is not None:
-            model = PPO.load(
-                checkpoint, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb")
+            callback = CheckpointCallback(
+                save_freq=max(config.checkpoint_freq // config.n_envs, 1),
+                save_path=str(run_dir / "checkpoints"),
+                name_prefix="rl_model",
+                save_vecnormalize=config.normalize,
             )
-        else:
-            model = build_model(config, venv, seed, run_dir / "tb")
-            if config.warm_start_baseline is not None:
-                from prosthesis_grasp.training.warmstart import warm_start
-
-                figures = warm_start(
-                    model,
-                    venv,
-                    config.warm_start_baseline,
-                    config.warm_start_steps,
-                    config.warm_start_epochs,
-                    config.batch_size,
-                    config.gamma,
-                    config.env_id,
-                    config.env_kwargs,
-                    dagger_rounds=config.warm_start_dagger_rounds,
-                    dagger_steps=config.warm_start_dagger_steps,
-                )
-                _write_json(
-                    run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures}
-                )
-                # The imitation alone, as checkpoint 0: PPO's fine-tuning is judged against it.
-                (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
-                model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
-                if config.normalize:
-                    venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
-        remaining = timesteps - int(model.num_timesteps)
-        if remaining < 1:
-            raise ConfigError(
-                f"the checkpoint {checkpoint} already holds {model.num_timesteps} steps; "
-                f"give --timesteps above that (got {timesteps})"
+            # Provenance is written once the run can start: a resume that fails to start
+            # leaves the run directory as it was.
+            _write_json(run_dir / ("args.json" if checkpoint is None else "args_resume.json"), args)
+            _write_json(run_dir / "git.json", git)
+            started = True
+            logger.info("training %s for %d steps in %s", config.env_id, remaining, run_dir)
+            start = time.perf_counter()
+            model.learn(
+                total_timesteps=remaining,
+                callback=callback,
+                progress_bar=progress_bar,
+                tb_log_name="PPO",
+                reset_num_timesteps=checkpoint is None,
             )
-        callback = CheckpointCallback(
-            save_freq=max(config.checkpoint_freq // config.n_envs, 1),
-            save_path=str(run_dir / "checkpoints"),
-            name_prefix="rl_model",
-            save_vecnormalize=config.normalize,
-        )
-        start = time.perf_counter()
-        model.learn(
-            total_timesteps=remaining,
-            callback=callback,
-            progress_bar=progress_bar,
-            tb_log_name="PPO",
-            reset_num_timesteps=checkpoint is None,
-        )
-        wall = time.perf_counter() - start
-        model.save(run_dir / MODEL_FILE)
-        if config.normalize:
-            venv.save(str(run_dir / NORM_FILE))
-    finally:
-        venv.close()
+            wall = time.perf_counter() - start
+            model.save(run_dir / MODEL_FILE)
+            if config.normalize:
+                venv.save(str(run_dir / NORM_FILE))
+        finally:
+            venv.close()
+    except BaseException:
+        if fresh is not None and not started:
+            fresh.discard()
+        raise
     done = int(model.num_timesteps)
     previous_wall = 0.0
     if checkpoint is not None and (run_dir / "train.json").is_file():

@@ -19,16 +19,21 @@ labels on the policy's states are what they would do there.
 
 from __future__ import annotations
 
+import logging
+import math
 from collections.abc import Iterator, Mapping
 from typing import Any
 
 import numpy as np
 import torch as th
 from numpy.typing import NDArray
+from tqdm import tqdm
 
 from prosthesis_grasp.errors import ConfigError
 
 __all__ = ["warm_start"]
+
+logger = logging.getLogger(__name__)
 
 
 def _make_baselines(
@@ -54,12 +59,18 @@ def _make_baselines(
 
 
 def _demonstrations(
-    venv: Any, agents: list[Any], steps: int, gamma: float, actor: Any = None
+    venv: Any,
+    agents: list[Any],
+    steps: int,
+    gamma: float,
+    actor: Any = None,
+    description: str = "warm start: demonstrations",
 ) -> dict[str, Any]:
     """``steps`` env steps (summed over envs) labelled with the baselines' actions.
 
     The envs are driven by the baselines themselves, or by ``actor`` (the policy being fitted:
-    deterministic actions on the normalised observations) for DAgger's rounds.
+    deterministic actions on the normalised observations) for DAgger's rounds. A progress bar
+    labelled ``description`` counts the steps on a terminal.
     """
     n_envs = venv.num_envs
     obs = venv.reset()
@@ -67,7 +78,8 @@ def _demonstrations(
     observations: dict[str, list[np.ndarray]] = {key: [] for key in obs}
     actions, rewards, dones = [], [], []
     successes = 0
-    for _ in range(max(1, steps // n_envs)):
+    rounds = max(1, steps // n_envs)
+    for _ in tqdm(range(rounds), desc=description, unit="step", unit_scale=n_envs, disable=None):
         act = np.stack(
             [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
         )
@@ -111,16 +123,24 @@ def _aggregate(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
 
 
 def _minibatches(
-    demos: dict[str, Any], epochs: int, batch_size: int, rng: np.random.Generator
+    demos: dict[str, Any],
+    epochs: int,
+    batch_size: int,
+    rng: np.random.Generator,
+    description: str,
 ) -> Iterator[tuple[dict[str, th.Tensor], NDArray[np.int64]]]:
     """Shuffled minibatches of the labelled states, ``epochs`` passes: the observation
-    tensors and the indices (to take the labels and returns)."""
+    tensors and the indices (to take the labels and returns). A progress bar labelled
+    ``description`` counts the minibatches on a terminal."""
     n = len(demos["actions"])
-    for _ in range(epochs):
-        order = rng.permutation(n)
-        for start in range(0, n, batch_size):
-            idx = order[start : start + batch_size]
-            yield {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}, idx
+    total = epochs * math.ceil(n / batch_size)
+    with tqdm(total=total, desc=description, unit="batch", disable=None) as bar:
+        for _ in range(epochs):
+            order = rng.permutation(n)
+            for start in range(0, n, batch_size):
+                idx = order[start : start + batch_size]
+                yield {k: th.as_tensor(v[idx]) for k, v in demos["obs"].items()}, idx
+                bar.update(1)
 
 
 def _fit_policy(
@@ -132,7 +152,8 @@ def _fit_policy(
     policy.set_training_mode(True)
     optimizer = policy.optimizer
     action_loss = value_loss = float("nan")
-    for obs, idx in _minibatches(demos, epochs, batch_size, rng):
+    batches = _minibatches(demos, epochs, batch_size, rng, "warm start: imitation fit")
+    for obs, idx in batches:
         target = th.as_tensor(demos["actions"][idx])
         returns = th.as_tensor(demos["returns"][idx])
         distribution = policy.get_distribution(obs)
@@ -158,7 +179,7 @@ def _fit_value(
     value_params = [p for name, p in policy.named_parameters() if "value" in name]
     value_optimizer = th.optim.Adam(value_params, lr=1e-3)
     value_loss = float("nan")
-    for obs, idx in _minibatches(demos, epochs, batch_size, rng):
+    for obs, idx in _minibatches(demos, epochs, batch_size, rng, "warm start: value fit"):
         with th.no_grad():
             features = policy.extract_features(obs)
             if isinstance(features, tuple):  # separate actor and critic extractors
@@ -206,11 +227,26 @@ def warm_start(
         )
     agents = _make_baselines(venv, baseline, env_id, env_kwargs)
     demos = _demonstrations(venv, agents, steps, gamma)
+    logger.info(
+        "warm start: %s demonstrated %d steps, %d episodes, %d successes",
+        baseline,
+        len(demos["actions"]),
+        demos["episodes"],
+        demos["successes"],
+    )
     rng = np.random.default_rng(int(model.seed or 0))
     action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng)
+    logger.info("warm start: imitation fit, action MSE %.4f", action_loss)
     rounds = []
-    for _ in range(dagger_rounds):
-        visited = _demonstrations(venv, agents, dagger_steps, gamma, actor=model.policy)
+    for k in range(dagger_rounds):
+        visited = _demonstrations(
+            venv,
+            agents,
+            dagger_steps,
+            gamma,
+            actor=model.policy,
+            description=f"warm start: DAgger round {k + 1}/{dagger_rounds}",
+        )
         rounds.append(
             {
                 "steps": len(visited["actions"]),
@@ -218,12 +254,21 @@ def warm_start(
                 "successes": visited["successes"],
             }
         )
+        logger.info(
+            "warm start: DAgger round %d/%d, the policy's %d episodes, %d successes",
+            k + 1,
+            dagger_rounds,
+            visited["episodes"],
+            visited["successes"],
+        )
         demos = _aggregate(demos, visited)
         action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng)
+        logger.info(
+            "warm start: refit on %d labels, action MSE %.4f", len(demos["actions"]), action_loss
+        )
     # Then the value head alone: PPO's first advantages come from it, and a poor fit makes
-    # them noise that walks the imitated policy away (measured: deterministic success fell
-    # from the baseline's level to 17 % within 40k steps when the value was fitted jointly
-    # only).
+    # them noise that walks the imitated policy away (measured: with the value fitted jointly
+    # only, deterministic success falls from the baseline's level to 17 % within 40k steps).
     if value_epochs > 0:
         value_loss = _fit_value(model, demos, value_epochs, batch_size, rng)
     return {

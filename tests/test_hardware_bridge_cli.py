@@ -167,3 +167,14 @@ def test_a_run_that_overruns_exits_1_with_the_reason(monkeypatch, capsys):
     )
     assert match is not None, err
     assert match.group(1) == match.group(2) and int(match.group(1)) >= 3
+
+
+def test_ctrl_c_while_the_session_starts_exits_130(monkeypatch, capsys):
+    def interrupted(self: Any, config: Any = None) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("prosthesis_grasp.hardware.session.MujocoHandPlant.__init__", interrupted)
+    assert main(["bridge"]) == EXIT_INTERRUPTED
+    assert capsys.readouterr().err == (
+        "prosthesis-grasp: bridge: interrupted while the session was starting or closing\n"
+    )

@@ -115,7 +115,10 @@ def _bridge(args: argparse.Namespace) -> int:
             stopped = session.hand_stopped
     except KeyboardInterrupt:
         # Ctrl-C while the session was being built or closed; the loop itself reports below.
-        print("prosthesis-grasp: bridge: interrupted outside the loop", file=sys.stderr)
+        print(
+            "prosthesis-grasp: bridge: interrupted while the session was starting or closing",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     print(
         f"{stats.cycles} cycles at {args.rate:g} Hz, {stats.overruns} overruns, "

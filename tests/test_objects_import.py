@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 import re
-import warnings
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -464,3 +464,16 @@ def test_non_manifold_mesh_takes_its_volume_not_its_overlapping_hulls(tmp_path: 
     hulls_volume = float(re.search(r"cover ([0-9.e-]+) m\^3", message).group(1))  # type: ignore[union-attr]
     assert hulls_volume > 1.05 * 1.28e-4
     assert assets.mass == pytest.approx(1000.0 * 2 * 0.04**3, rel=1e-6)
+
+
+def test_import_shows_a_progress_bar_on_request_only(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _box(tmp_path / "crate.stl")
+    import_mesh(path, "box", mass=0.2, progress=True)
+    err = capsys.readouterr().err
+    # tqdm throttles redraws; the last stage (mass) is drawn before the bar closes.
+    assert "import crate.stl" in err and "/4 [" in err and "mass]" in err
+    # Default: shown on a terminal only (pytest's captured stderr is not one).
+    import_mesh(path, "box", mass=0.2)
+    assert capsys.readouterr().err == ""

@@ -202,8 +202,8 @@ def metadata_of(visual: trimesh.Trimesh, volume: float) -> ObjectMetadata:
     """Return the bounding box, critical dimension and ``volume`` (m^3) of a visual mesh."""
     bounds = np.asarray(visual.bounds, dtype=np.float64)
     return ObjectMetadata(
-        bbox_min=tuple(bounds[0]),  # type: ignore[arg-type]
-        bbox_max=tuple(bounds[1]),  # type: ignore[arg-type]
+        bbox_min=(float(bounds[0, 0]), float(bounds[0, 1]), float(bounds[0, 2])),
+        bbox_max=(float(bounds[1, 0]), float(bounds[1, 1]), float(bounds[1, 2])),
         critical_dimension=critical_dimension(np.asarray(visual.vertices)),
         volume=volume,
     )

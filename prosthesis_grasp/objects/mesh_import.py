@@ -264,11 +264,16 @@ def _bodies(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
                 continue
             if _gap(pieces[i], pieces[j]) <= TOUCH_DISTANCE:
                 graph.add_edge(i, j)
-    groups = [
-        trimesh.util.concatenate([pieces[k] for k in sorted(c)])
-        for c in nx.connected_components(graph)
-    ]
+    groups = [_concatenate([pieces[k] for k in sorted(c)]) for c in nx.connected_components(graph)]
     return sorted(groups, key=lambda g: -float(hull_mesh(np.asarray(g.vertices)).volume))
+
+
+def _concatenate(parts: Sequence[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """One mesh of ``parts`` (trimesh's ``concatenate`` is typed for any geometry)."""
+    joined = trimesh.util.concatenate(list(parts))
+    if not isinstance(joined, trimesh.Trimesh):
+        raise MeshError(f"cannot join {len(parts)} mesh pieces into one triangle mesh")
+    return joined
 
 
 def _gap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:

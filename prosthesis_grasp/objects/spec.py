@@ -447,8 +447,8 @@ class ObjectSpec:
         Raises:
             ConfigError: a key is missing or a value is out of range.
         """
-        required = ("name", "category", "visual_mesh", "collision_file", "mass", "friction")
-        required += ("com", "inertia", "metadata")
+        required: tuple[str, ...] = ("name", "category", "visual_mesh", "collision_file")
+        required += ("mass", "friction", "com", "inertia", "metadata")
         missing = [k for k in required if k not in data]
         if missing:
             raise ConfigError(
@@ -462,9 +462,9 @@ class ObjectSpec:
             visual_mesh=root / str(data["visual_mesh"]),
             collision_file=root / str(data["collision_file"]),
             mass=float(data["mass"]),
-            friction=tuple(data["friction"]),  # type: ignore[arg-type]
-            com=tuple(data["com"]),  # type: ignore[arg-type]
-            inertia=tuple(data["inertia"]),  # type: ignore[arg-type]
+            friction=tuple(data["friction"]),
+            com=tuple(data["com"]),
+            inertia=tuple(data["inertia"]),
             scale=float(data.get("scale", 1.0)),
             metadata=ObjectMetadata(
                 bbox_min=tuple(meta["bbox_min"]),

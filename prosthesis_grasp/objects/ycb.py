@@ -14,6 +14,8 @@ import re
 from collections.abc import Sequence
 from pathlib import Path
 
+from tqdm.auto import tqdm
+
 from prosthesis_grasp.errors import ConfigError, MeshError, UnknownNameError
 from prosthesis_grasp.objects.assets import ObjectAssets
 from prosthesis_grasp.objects.decompose import CoacdParams
@@ -150,6 +152,7 @@ def ycb_assets_from_folder(
                 )
             if name not in present:
                 raise MeshError(f"{folder}: no file <id>_{name}.stl for YCB object {name!r}")
+    # One bar over the objects (on a terminal only); each import's own bar stays hidden.
     return [
         import_mesh(
             present[name],
@@ -159,8 +162,9 @@ def ycb_assets_from_folder(
             max_aperture=max_aperture,
             coacd_params=coacd_params,
             cache_dir=cache_dir,
+            progress=False,
         )
-        for name in wanted
+        for name in tqdm(wanted, desc="YCB objects", unit="object", disable=None, leave=False)
     ]
 
 

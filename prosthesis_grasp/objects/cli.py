@@ -87,7 +87,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p_render.set_defaults(handler=_render)
 
     p_gen = actions.add_parser("generate", help="generate a procedural catalog into a folder")
-    p_gen.add_argument("--out", type=Path, required=True)
+    p_gen.add_argument(
+        "--out",
+        type=Path,
+        required=True,
+        help="an empty folder (the shipped catalog: prosthesis_grasp/objects/shipped, emptied)",
+    )
     p_gen.add_argument("--seed", type=int, default=0)
     p_gen.add_argument("--per-category", type=int, default=4)
     p_gen.set_defaults(handler=_generate)

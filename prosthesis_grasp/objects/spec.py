@@ -84,7 +84,8 @@ MIN_OBJECT_EXTENT = 0.005
 #: Physics timestep (s) for which the contact parameters are tuned (MuJoCo's default 2 ms).
 DROP_TIMESTEP = 0.002
 
-#: Object categories the library knows; imports may add others.
+#: Object categories the library knows. A catalog addition of another category needs
+#: ``new_category=True`` (CLI ``--new-category``): a new category becomes a training category.
 CATEGORIES = ("ball", "bottle", "bowl", "box", "can", "cup", "cylinder", "irregular", "mug")
 
 

@@ -18,7 +18,7 @@ from prosthesis_grasp.cli import main
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 from prosthesis_grasp.training import train as train_module
 from prosthesis_grasp.training.config import TrainConfig, env_kwarg_names, load_config
-from prosthesis_grasp.training.evaluation import run_episodes
+from prosthesis_grasp.training.evaluation import evaluate, run_episodes
 from prosthesis_grasp.training.report import markdown_table
 from prosthesis_grasp.training.train import train
 
@@ -321,3 +321,12 @@ def test_eval_verbose_logs_each_episode(tmp_path: Path, capsys: pytest.CaptureFi
     assert re.search(r"^seed 0 episode   0 \S+ +\S+ +steps \d+$", captured.err, re.MULTILINE)
     assert main([*argv, "--out", str(tmp_path / "quiet")]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_evaluation_env_overrides_follow_the_constructor(tmp_path: Path) -> None:
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(f"unknown env_kwargs key(s) ['objekt'] for {ENV_ID}; accepted keys are"),
+    ):
+        evaluate(tmp_path / "eval", baseline="random", env_overrides={"objekt": "mug_00"})
+    assert not (tmp_path / "eval").exists()

@@ -77,7 +77,8 @@ def _train(args: argparse.Namespace) -> int:
             args.seed,
             args.out,
             resume=args.resume,
-            progress_bar=not args.no_progress_bar,
+            # SB3's bar draws with rich whether or not stderr is a terminal; only on one.
+            progress_bar=not args.no_progress_bar and sys.stderr.isatty(),
             eval_episodes=args.eval_episodes,
             argv=list(sys.argv),
         )
@@ -202,7 +203,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument(
         "--set", action="append", metavar="KEY=VALUE", help="override a config value (repeat)"
     )
-    train.add_argument("--no-progress-bar", action="store_true", help="hide the progress bar")
+    train.add_argument(
+        "--no-progress-bar",
+        action="store_true",
+        help="hide the progress bar (shown on a terminal only)",
+    )
     train.add_argument(
         "--verbose", action="store_true", help="log the warm start's and the run's stages"
     )

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -11,7 +10,7 @@ from typing import Any
 import gymnasium as gym
 
 from prosthesis_grasp._checks import check_choice
-from prosthesis_grasp.training.config import VEC_ENVS
+from prosthesis_grasp.training.config import VEC_ENVS, check_env_kwargs
 
 __all__ = ["MONITOR_KEYWORDS", "EnvFactory", "make_single_env", "make_vec_env"]
 
@@ -22,21 +21,18 @@ MONITOR_KEYWORDS = ("is_success", "outcome")
 def make_single_env(env_id: str, env_kwargs: Mapping[str, Any] | None = None) -> gym.Env:
     """Return ``gymnasium.make(env_id, **env_kwargs)``, importing the package's envs first.
 
-    Ids in the ``prosthesis_grasp/`` namespace are registered by
-    ``prosthesis_grasp.envs.register_envs`` (idempotent);
-    ``module:Id`` ids import ``module`` (gymnasium's own rule).
+    Ids in the ``prosthesis_grasp/`` namespace are registered first (idempotent);
+    ``module:Id`` ids import ``module`` (gymnasium's own rule). The keyword arguments are
+    checked against the env constructor's (see :func:`~prosthesis_grasp.training.config.
+    check_env_kwargs`).
 
     Raises:
         UnknownNameError: the id is not registered (lists the registered ids of its namespace).
+        ConfigError: a keyword argument the env does not take (lists those it takes).
     """
-    if env_id.startswith("prosthesis_grasp/"):
-        envs = importlib.import_module("prosthesis_grasp.envs")
-        envs.register_envs()
-        namespace = "prosthesis_grasp/"
-        registered = [k for k in gym.registry if k.startswith(namespace)]
-        if env_id not in gym.registry:
-            check_choice("env id", env_id, registered)
-    return gym.make(env_id, **dict(env_kwargs or {}))
+    kwargs = dict(env_kwargs or {})
+    check_env_kwargs(env_id, kwargs)
+    return gym.make(env_id, **kwargs)
 
 
 @dataclass(frozen=True)

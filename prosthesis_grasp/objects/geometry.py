@@ -18,6 +18,7 @@ __all__ = [
     "SOLID_BASES",
     "MassProperties",
     "Solid",
+    "closed_solid",
     "critical_dimension",
     "hull_mesh",
     "mass_properties",
@@ -110,18 +111,19 @@ def _is_closed_surface(mesh: trimesh.Trimesh) -> bool:
     return bool(np.array_equal(forward, backward))
 
 
-def solid_of(visual: trimesh.Trimesh, hulls: Sequence[NDArray[np.float64]]) -> Solid:
-    """Return the solid an object's mass fills, in this order of preference:
+def closed_solid(visual: trimesh.Trimesh) -> Solid | None:
+    """Return the solid a closed visual mesh bounds, or ``None`` when it encloses none (open).
+
+    In order of preference:
 
     1. ``visual mesh``: the visual mesh is one closed, manifold shell;
     2. ``union of shells``: it is several closed shells (they may overlap: their union, by
        manifold3d, counts each point once);
     3. ``closed surface``: it is closed and consistently oriented but non-manifold (edges shared
-       by four faces, e.g. two cubes meeting along an edge): its own volume integrals are exact;
-    4. ``hulls``: it encloses nothing (open): the union of the convex collision hulls.
+       by four faces): its own volume integrals are exact.
 
     Raises:
-        MeshError: a union cannot be computed.
+        MeshError: the union of the shells cannot be computed.
     """
     if (
         visual.is_watertight
@@ -151,8 +153,25 @@ def solid_of(visual: trimesh.Trimesh, hulls: Sequence[NDArray[np.float64]]) -> S
         return Solid(
             visual, "closed surface", non_manifold_edges=non_manifold, shell_count=len(shells)
         )
+    return None
+
+
+def solid_of(visual: trimesh.Trimesh, hulls: Sequence[NDArray[np.float64]]) -> Solid:
+    """Return the solid an object's mass fills: :func:`closed_solid` of the visual mesh, or,
+    when it encloses nothing (open), the union of the convex collision hulls (basis ``hulls``).
+
+    Raises:
+        MeshError: a union cannot be computed.
+    """
+    closed = closed_solid(visual)
+    if closed is not None:
+        return closed
+    _, counts = np.unique(np.asarray(visual.edges_sorted), axis=0, return_counts=True)
     return Solid(
-        solid_of_hulls(hulls), "hulls", non_manifold_edges=non_manifold, shell_count=len(shells)
+        solid_of_hulls(hulls),
+        "hulls",
+        non_manifold_edges=int(np.sum(counts > 2)),
+        shell_count=int(visual.body_count),
     )
 
 

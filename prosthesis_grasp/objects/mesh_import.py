@@ -50,6 +50,8 @@ from prosthesis_grasp.errors import ConfigError, MeshError
 from prosthesis_grasp.objects.assets import DEFAULT_FRICTION, ObjectAssets
 from prosthesis_grasp.objects.decompose import CoacdParams, decompose
 from prosthesis_grasp.objects.geometry import (
+    Solid,
+    closed_solid,
     critical_dimension,
     hull_mesh,
     solid_of,
@@ -66,6 +68,7 @@ from prosthesis_grasp.objects.spec import (
 __all__ = [
     "CONVEX_RATIO",
     "DEFAULT_DENSITY",
+    "MAX_EXACT_PIECES",
     "OVERLAP_WARN_FRACTION",
     "SMALL_HOLE_FRACTION",
     "SUPPORTED_SUFFIXES",
@@ -97,6 +100,10 @@ SMALL_HOLE_FRACTION = 0.01
 #: Pieces of a mesh whose surfaces come this close (m) belong to one body: 1 mm, the OBJ files'
 #: resolution is 1 um and a fingertip's contact patch several mm, so a 1 mm seam is one object.
 TOUCH_DISTANCE = 0.001
+
+#: Up to this many connected pieces, which pieces touch is decided on their surfaces; above it
+#: on their bounding boxes (the exact test runs a boolean per pair: about 7 s for 100 pieces).
+MAX_EXACT_PIECES = 128
 
 #: Collision hulls whose summed volume exceeds their union's by more than this fraction are
 #: reported (the mass uses the union either way).
@@ -262,7 +269,9 @@ def _bodies(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
                 lower[j] - upper[i] > TOUCH_DISTANCE
             ):
                 continue
-            if _gap(pieces[i], pieces[j]) <= TOUCH_DISTANCE:
+            # Many pieces (a scan's debris): near boxes are taken as touching, which only errs
+            # towards one body; the exact test is for the few pieces of a modelled object.
+            if len(pieces) > MAX_EXACT_PIECES or _gap(pieces[i], pieces[j]) <= TOUCH_DISTANCE:
                 graph.add_edge(i, j)
     groups = [_concatenate([pieces[k] for k in sorted(c)]) for c in nx.connected_components(graph)]
     return sorted(groups, key=lambda g: -float(hull_mesh(np.asarray(g.vertices)).volume))
@@ -444,8 +453,9 @@ def import_mesh(
             )
         bar.update()
         bar.set_postfix_str(_STAGES[2])
-        single = bool(mesh.is_watertight and mesh.body_count == 1 and mesh.volume > 0.0)
-        convex = single and mesh.volume >= CONVEX_RATIO * hull.volume
+        # Convex when the solid the mesh bounds (several shells: their union) fills its hull.
+        closed = closed_solid(mesh)
+        convex = closed is not None and closed.mesh.volume >= CONVEX_RATIO * hull.volume
         if decomposition == "never" or (decomposition == "auto" and convex):
             hulls = [np.asarray(mesh.convex_hull.vertices, dtype=np.float64)]
         else:
@@ -456,7 +466,7 @@ def import_mesh(
             hulls = [np.asarray(h.vertices, dtype=np.float64) for h in result.hulls]
         bar.update()
         bar.set_postfix_str(_STAGES[3])
-        volume = _solid_volume(path, mesh, hulls, density, mass)
+        volume = _solid_volume(path, closed, mesh, hulls, density, mass)
         if mass is None:
             mass = density * volume
             how = f"density {density:g} kg/m^3 x volume {volume:.4g} m^3"
@@ -501,20 +511,26 @@ def import_mesh(
 
 def _solid_volume(
     path: Path,
+    closed: Solid | None,
     mesh: trimesh.Trimesh,
     hulls: Sequence[NDArray[np.float64]],
     density: float,
     mass: float | None,
 ) -> float:
-    """Volume (m^3) of the solid :func:`solid_of` takes; warns (with figures) when the mesh's
-    shells or hulls overlap or the mesh is non-manifold, where a plain sum would overstate it."""
-    solid = solid_of(mesh, hulls)
+    """Volume (m^3) of the solid :func:`solid_of` takes (``closed``, else the hulls' union);
+    warns (with figures) when the mesh's shells or hulls overlap by more than
+    :data:`OVERLAP_WARN_FRACTION` or the mesh is non-manifold, where a plain sum of volumes
+    would overstate it."""
+    solid = closed if closed is not None else solid_of(mesh, hulls)
     volume = float(solid.mesh.volume)
 
     def mass_of(v: float) -> str:
         return f"{density * v:.3f} kg" if mass is None else f"(mass given: {mass:.3f} kg)"
 
-    if solid.basis == "union of shells" and solid.shells:
+    if (
+        solid.basis == "union of shells"
+        and sum(solid.shells) > (1.0 + OVERLAP_WARN_FRACTION) * volume
+    ):
         total = sum(solid.shells)
         warnings.warn(
             f"{path}: the mesh's {len(solid.shells)} closed shells overlap: their volumes sum "

@@ -269,7 +269,6 @@ def train(
             )
     else:
         run_dir = Path(out) if out is not None else new_run_dir(runs_root, config, seed)
-        fresh = _FreshRunDir.create(run_dir)
     torch.set_num_threads(config.torch_threads)
     args = {
         "timesteps": timesteps,
@@ -282,6 +281,8 @@ def train(
     }
     # The code's commit as the run starts (the checkout may move on while it trains).
     git = git_info()
+    if resume is None:
+        fresh = _FreshRunDir.create(run_dir)
     started = False
     try:
         if fresh is not None:

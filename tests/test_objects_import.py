@@ -477,3 +477,22 @@ def test_import_shows_a_progress_bar_on_request_only(
     # Default: shown on a terminal only (pytest's captured stderr is not one).
     import_mesh(path, "box", mass=0.2)
     assert capsys.readouterr().err == ""
+
+
+def test_cli_flags_reach_the_import(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from prosthesis_grasp.cli import main
+
+    root = tmp_path / "cat"
+    pair = _two_bodies_glb(tmp_path / "pair.glb")
+    tray = _open_box(tmp_path / "tray.stl")
+    base = ["objects", "--catalog", str(root), "import"]
+    assert main([*base, str(pair), "--category", "box", "--mass", "0.2"]) == 2
+    assert "pair.glb: the file holds 2 separate bodies" in capsys.readouterr().err
+    assert main([*base, str(tray), "--category", "box"]) == 2
+    assert "tray.stl: the mesh is open: 1 hole of 6000 mm^2" in capsys.readouterr().err
+    assert not (root / CATALOG_FILE).exists()
+    with pytest.warns(UserWarning, match="kept the largest"):
+        assert main([*base, str(pair), "--category", "box", "--mass", "0.2", "--largest-body"]) == 0
+    with pytest.warns(UserWarning, match=re.escape("so mass 0.300 kg at 1000 kg/m^3")):
+        assert main([*base, str(tray), "--category", "box", "--fill-holes"]) == 0
+    assert Catalog.load(root).names == ["pair", "tray"]

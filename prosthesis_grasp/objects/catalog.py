@@ -132,6 +132,16 @@ class Catalog:
         return cls._at(user_catalog_dir(), base)
 
     @classmethod
+    def open(cls, root: Path) -> Catalog:
+        """Return the catalog in folder ``root`` alone, empty when it holds no ``catalog.yaml``
+        yet (the first :meth:`add` creates the folder and the file).
+
+        Raises:
+            DataFormatError: ``catalog.yaml`` exists but is malformed.
+        """
+        return cls._at(Path(root), None)
+
+    @classmethod
     def _at(cls, root: Path, base: Catalog | None) -> Catalog:
         """The catalog stored at ``root`` (empty when it has no ``catalog.yaml``) over ``base``."""
         if (root / CATALOG_FILE).is_file():

@@ -150,9 +150,11 @@ def _aperture(args: argparse.Namespace) -> float:
 
 
 def _import(args: argparse.Namespace) -> int:
+    from prosthesis_grasp.objects.catalog import Catalog
     from prosthesis_grasp.objects.mesh_import import DEFAULT_DENSITY, import_mesh
 
-    catalog = _catalog(args)
+    # An import may start a new catalog folder; the other actions need an existing one.
+    catalog = Catalog.load() if args.catalog is None else Catalog.open(args.catalog)
     # Checked before the (slow) decomposition; Catalog.add checks it again under its lock.
     catalog.check_category(args.category, new_category=args.new_category)
     assets = import_mesh(

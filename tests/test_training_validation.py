@@ -3,10 +3,12 @@ run directory, of the report tables, and of the evaluation's logging and progres
 
 from __future__ import annotations
 
+import io
 import json
 import logging
 import math
 import re
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -16,9 +18,10 @@ import yaml
 
 from prosthesis_grasp.cli import main
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
+from prosthesis_grasp.training import robustness, warmstart
 from prosthesis_grasp.training import train as train_module
 from prosthesis_grasp.training.config import TrainConfig, env_kwarg_names, load_config
-from prosthesis_grasp.training.evaluation import evaluate, run_episodes
+from prosthesis_grasp.training.evaluation import EvalResult, evaluate, run_episodes
 from prosthesis_grasp.training.report import markdown_table
 from prosthesis_grasp.training.train import train
 
@@ -330,3 +333,37 @@ def test_evaluation_env_overrides_follow_the_constructor(tmp_path: Path) -> None
     ):
         evaluate(tmp_path / "eval", baseline="random", env_overrides={"objekt": "mug_00"})
     assert not (tmp_path / "eval").exists()
+
+
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal, so that ``tqdm(disable=None)`` draws."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bars_on_a_terminal(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    run_episodes(_OneStepEnv(), _Still(), episodes=2, seeds=1, description="eval mug")
+    assert "eval mug: 100%" in terminal.getvalue() and "2/2" in terminal.getvalue()
+
+    demos = {"obs": {"task": np.zeros((10, 2))}, "actions": np.zeros((10, 3))}
+    batches = warmstart._minibatches(demos, 2, 4, np.random.default_rng(0), "warm start: fit")
+    assert len(list(batches)) == 6  # 2 epochs of 3 minibatches (4 + 4 + 2)
+    assert "warm start: fit: 100%" in terminal.getvalue() and "6/6" in terminal.getvalue()
+
+    def fake_evaluate(out: Path, **kwargs: Any) -> EvalResult:
+        summary = {
+            "success": {"mean": 0.5, "std": 0.0},
+            "episodes": 1,
+            "time_to_grasp": {"mean": None},
+        }
+        return EvalResult(meta={"policy": "p"}, records=[], summary=summary, files=[])
+
+    monkeypatch.setattr(robustness, "evaluate", fake_evaluate)
+    monkeypatch.setattr(robustness, "_plot", lambda *args: None)
+    robustness.robustness_sweep(tmp_path, baseline="random", noise_levels=(0.1,), cameras=())
+    assert "robustness: 100%" in terminal.getvalue() and "3/3" in terminal.getvalue()
+    table = (tmp_path / "robustness.md").read_text(encoding="utf-8")
+    assert "| action_noise=0.1 | 50.0 +/- 0.0 % | n/a |" in table

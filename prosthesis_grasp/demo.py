@@ -706,8 +706,12 @@ def run_demo(
 
 
 def _handler(args: argparse.Namespace) -> int:
-    # Progress and notes go through logging; the CLI shows INFO unless it was set up already.
+    # Progress and notes go through logging: shown at INFO unless logging was set up already
+    # (importing dm_control lets absl give the root logger a handler, but not this level).
     logging.basicConfig(level=logging.INFO, format="%(message)s")
+    package = logging.getLogger("prosthesis_grasp")
+    if package.level == logging.NOTSET:
+        package.setLevel(logging.INFO)
     written = run_demo(
         args.out,
         episodes=args.episodes,

@@ -227,3 +227,25 @@ def test_scene_view_frames_the_hand_for_the_whole_approach() -> None:
     # The cloud's orthographic box holds the same points.
     center, half = view_box(np.concatenate(tracked), CELL[0] / CELL[1])
     assert half > 0.05 and np.isfinite(center).all()
+
+
+def test_workers_stderr_is_no_terminal_so_their_progress_bars_stay_off() -> None:
+    import io
+
+    from tqdm import tqdm
+
+    from prosthesis_grasp.demo import _NotATerminal
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    stream = _NotATerminal(Terminal())
+    assert not stream.isatty()
+    stream.write("note\n")
+    assert stream._stream.getvalue() == "note\n"
+    # tqdm's disable=None (the evaluations' setting) turns the bar off on such a stream.
+    with tqdm(total=3, file=stream, disable=None) as bar:
+        assert bar.disable
+    with tqdm(total=3, file=Terminal(), disable=None) as bar:
+        assert not bar.disable

@@ -30,7 +30,7 @@ CELL_TIMEOUT_S = 300
 #: places (the shipped catalog, the trajectory sets) and the notebooks themselves. ``models/`` is
 #: left out: only ``prosthesis-grasp hands export`` writes there, which no notebook calls, and
 #: another process regenerating it would make this check fail for nothing.
-WATCHED = ("objects", "trajectories", "notebooks")
+WATCHED = ("prosthesis_grasp/objects/shipped", "trajectories", "notebooks")
 
 
 def _snapshot() -> dict[str, tuple[int, int]]:
@@ -138,8 +138,9 @@ def test_notebook_runs_top_to_bottom(path: Path, tmp_path: Path) -> None:
     before = _snapshot()
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", "egl")
-    # The CoACD cache and any other per-user cache go to the test's temporary folder.
-    env["PROSTHESIS_GRASP_CACHE"] = str(tmp_path / "cache")
+    # The CoACD cache and the user catalog of imports go to the test's temporary folder.
+    env["PROSTHESIS_GRASP_CACHE_DIR"] = str(tmp_path / "cache")
+    env["PROSTHESIS_GRASP_DATA_DIR"] = str(tmp_path / "data")
     env["MPLCONFIGDIR"] = str(tmp_path / "mpl")
     client = nbclient.NotebookClient(
         notebook,

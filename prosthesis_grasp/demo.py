@@ -84,8 +84,9 @@ TITLE_HEIGHT = 26
 #: right corner, as the scene's own camera, 30 deg down.
 VIEW_AZIMUTH = 135.0
 VIEW_ELEVATION = -30.0
-#: Margin (m) added around the tracked points (hand origin, grasp site, fingertips, object
-#: centre) so the hand's and the object's bodies stay in frame, not only those points.
+#: Margin (m) added around the tracked points (origins of the hand's links, its grasp site,
+#: fingertips and wrist camera, the object's centre) so the hand's and the object's bodies
+#: stay in frame, not only those points.
 FRAME_MARGIN = 0.06
 #: Colours (RGB) of the cloud's camera points and imagined hand points.
 OBSERVED_COLOUR = (40, 110, 200)
@@ -116,7 +117,8 @@ class _NotATerminal:
 
 def _init_worker() -> None:
     """Start a demo worker: its stderr reads as no terminal, so the evaluations' own progress
-    bars stay off and the demo's one bar (in the main process) counts their episodes."""
+    bars stay off and the demo's one bar (in the main process) counts the episodes of each
+    evaluation as it ends."""
     sys.stderr = _NotATerminal(sys.stderr)
 
 
@@ -185,6 +187,18 @@ def _view_axes(azimuth: float, elevation: float) -> NDArray[np.float64]:
     return np.stack([right, up, forward])
 
 
+def _view_centre(
+    points: NDArray[np.float64], axes: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The centre (world, m) of the points' extent across a view (``axes`` as
+    :func:`_view_axes` gives them), at their mean depth along it, and each point's offset
+    from it along the axes ``(n, 3)`` (m)."""
+    local = points @ axes.T
+    mid = (local.min(axis=0) + local.max(axis=0)) / 2.0
+    centre = mid[0] * axes[0] + mid[1] * axes[1] + local[:, 2].mean() * axes[2]
+    return centre, (points - centre) @ axes.T
+
+
 def frame_camera(
     points: NDArray[np.float64],
     fovy: float,
@@ -203,12 +217,7 @@ def frame_camera(
     """
     import mujoco
 
-    axes = _view_axes(azimuth, elevation)
-    local = points @ axes.T
-    low, high = local.min(axis=0), local.max(axis=0)
-    mid = (low + high) / 2.0
-    lookat = mid[0] * axes[0] + mid[1] * axes[1] + local[:, 2].mean() * axes[2]
-    rel = (points - lookat) @ axes.T
+    lookat, rel = _view_centre(points, _view_axes(azimuth, elevation))
     tan_v = math.tan(math.radians(fovy) / 2.0)
     # A point at (u, v, w) (right, up, forward from the look-at point) is inside the frustum
     # when |u| <= (d + w) tan(half width) and |v| <= (d + w) tan(half height).
@@ -229,13 +238,9 @@ def view_box(
 ) -> tuple[NDArray[np.float64], float]:
     """Centre (world, m) and half height (m) of an orthographic view along the scene view's
     direction that holds ``points`` (world, m) with ``margin`` around them, at ``aspect``."""
-    axes = _view_axes(VIEW_AZIMUTH, VIEW_ELEVATION)
-    local = points @ axes.T
-    low, high = local.min(axis=0), local.max(axis=0)
-    mid = (low + high) / 2.0
-    center = mid[0] * axes[0] + mid[1] * axes[1] + local[:, 2].mean() * axes[2]
-    half = max((high[0] - low[0]) / aspect, high[1] - low[1]) / 2.0 + margin
-    return center, half
+    center, rel = _view_centre(points, _view_axes(VIEW_AZIMUTH, VIEW_ELEVATION))
+    width, height = 2.0 * np.abs(rel[:, :2]).max(axis=0)
+    return center, max(width / aspect, height) / 2.0 + margin
 
 
 class SceneView:

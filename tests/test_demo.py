@@ -121,28 +121,32 @@ def test_compose_video_refuses_bad_panels() -> None:
 
 
 def test_cloud_image_draws_camera_and_imagined_points_in_their_colours() -> None:
-    # Two observed points left and right of the centre, one imagined above it, one padding row.
-    points = np.array(
-        [
-            [0.0, -0.05, 0.0, 1.0, 0.0],
-            [0.0, 0.05, 0.0, 1.0, 0.0],
-            [0.0, 0.0, 0.05, 0.0, 1.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0],
-        ]
-    )
-    image = cloud_image(points, np.zeros(3), 0.1, CELL)
-    assert image.shape == (CELL[1], CELL[0], 3)
-    colours = {tuple(c) for c in image.reshape(-1, 3).tolist()}
-    assert OBSERVED_COLOUR in colours and IMAGINED_COLOUR in colours
-    observed = np.argwhere((image == OBSERVED_COLOUR).all(axis=2))
-    imagined = np.argwhere((image == IMAGINED_COLOUR).all(axis=2))
-    # The padding row at the centre is not drawn; the imagined point lies above the centre
-    # (z up), 0.05 of the 0.1 m half height: a quarter of the height.
-    centre = np.array([CELL[1] / 2, CELL[0] / 2])
-    assert not (image[int(centre[0]), int(centre[1])] == OBSERVED_COLOUR).all()
-    assert imagined[:, 0].mean() < centre[0] - 0.2 * CELL[1]
-    # Each observed point is a 3 x 3 square; the text's colour can add a few pixels.
-    assert len(observed) >= 18
+    from prosthesis_grasp.demo import VIEW_AZIMUTH, VIEW_ELEVATION, _view_axes
+
+    right, up, _ = _view_axes(VIEW_AZIMUTH, VIEW_ELEVATION)
+    centre = np.array([0.1, 0.2, 0.3])
+    # Observed points 5 cm left and right of the centre, an imagined one 5 cm above it, and a
+    # padding row at the centre.
+    rows = [
+        (centre - 0.05 * right, (1.0, 0.0)),
+        (centre + 0.05 * right, (1.0, 0.0)),
+        (centre + 0.05 * up, (0.0, 1.0)),
+        (centre, (0.0, 0.0)),
+    ]
+    points = np.array([[*p, *label] for p, label in rows])
+    width, height = CELL
+    image = cloud_image(points, centre, 0.1, CELL)
+    assert image.shape == (height, width, 3)
+    # 0.1 m from the centre to the top edge: 0.05 m is a quarter of the height.
+    px = 0.25 * height
+    cu, cv = width // 2, height // 2
+    assert image[cv, round(cu - px)].tolist() == list(OBSERVED_COLOUR)
+    assert image[cv, round(cu + px)].tolist() == list(OBSERVED_COLOUR)
+    assert image[round(cv - px), cu].tolist() == list(IMAGINED_COLOUR)
+    assert image[cv, cu].tolist() == [250, 250, 250]  # padding is not drawn
+    # Each point is a 3 x 3 square.
+    assert image[cv + 1, round(cu + px) + 1].tolist() == list(OBSERVED_COLOUR)
+    assert image[cv + 2, round(cu + px) + 2].tolist() == [250, 250, 250]
 
 
 def test_choose_episodes_takes_the_first_success_and_failure(

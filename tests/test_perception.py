@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -530,8 +531,20 @@ def test_pipeline_state_errors(scene: mujoco.MjModel) -> None:
         PerceptionPipeline(scene, "cam", noisy_config(), hand_bodies=["wrist"])
     with pytest.raises(UnknownNameError, match=r"no frame 'camera'; frames are: hand, world"):
         PerceptionConfig(frame="camera")
-    with pytest.raises(ConfigError, match=r"workspace box needs both corners or neither"):
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(
+            "workspace box needs both corners or neither; got low=(0, 0, 0), high=None"
+        ),
+    ):
         PerceptionConfig(workspace_low=(0, 0, 0))
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(
+            "workspace box needs both corners or neither; got low=None, high=(1, 1, 1)"
+        ),
+    ):
+        PerceptionConfig(workspace_high=(1, 1, 1))
 
 
 # --- on the Mia hand (prosthesis_grasp.hands) -------------------------------------------------

@@ -85,8 +85,8 @@ TITLE_HEIGHT = 26
 VIEW_AZIMUTH = 135.0
 VIEW_ELEVATION = -30.0
 #: Margin (m) added around the tracked points (origins of the hand's links, its grasp site,
-#: fingertips and wrist camera, the object's centre) so the hand's and the object's bodies
-#: stay in frame, not only those points.
+#: fingertips and wrist camera, corners of the object's boxes) so the hand's links stay in
+#: frame, not only their origins.
 FRAME_MARGIN = 0.06
 #: Colours (RGB) of the cloud's camera points and imagined hand points.
 OBSERVED_COLOUR = (40, 110, 200)
@@ -493,18 +493,29 @@ def _agent_and_env(name: str, split: str) -> tuple[Any, Any]:
     return agent, env
 
 
+#: Signs of a box's 8 corners.
+_CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
+
+
 def _tracked_points(base: Any) -> NDArray[np.float64]:
     """World points (m) the scene view must keep in frame: the origins of the hand's links,
-    its grasp site, fingertips and wrist camera, and the object's centre."""
+    its grasp site, fingertips and wrist camera, and the corners of the object's collision
+    geoms' boxes (a long object lying down reaches far beyond its centre)."""
     scene, data = base._scene, base.data
     model = scene.model
-    bodies = [model.body(name).id for name in scene.hand_bodies] + [scene.object_body]
+    bodies = [model.body(name).id for name in scene.hand_bodies]
     grasp = model.site(scene.prefix + base.spec_hand.grasp_site.name).id
+    geoms = np.asarray(scene.object_geoms)
+    box = model.geom_aabb[geoms]  # centre and half sizes in each geom's frame
+    local = box[:, None, :3] + _CORNERS[None] * box[:, None, 3:]
+    rot = data.geom_xmat[geoms].reshape(-1, 3, 3)
+    corners = data.geom_xpos[geoms][:, None] + np.einsum("kij,knj->kni", rot, local)
     return np.concatenate(
         [
             data.xpos[bodies],
             data.site_xpos[[grasp, *scene.tip_sites]],
             data.cam_xpos[[base._pipeline.camera_id]],
+            corners.reshape(-1, 3),
         ]
     )
 

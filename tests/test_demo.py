@@ -204,6 +204,7 @@ def test_scene_view_frames_the_hand_for_the_whole_approach() -> None:
         grasp = model.site(base._scene.prefix + base.spec_hand.grasp_site.name).id
         hand_bodies = [model.body(name).id for name in base._scene.hand_bodies]
         hand_geoms = np.flatnonzero(np.isin(model.geom_bodyid, hand_bodies))
+        object_geoms = np.flatnonzero(model.geom_bodyid == base._scene.object_body)
     finally:
         env.close()
     camera = frame_camera(np.concatenate(tracked), float(model.vis.global_.fovy))
@@ -216,16 +217,19 @@ def test_scene_view_frames_the_hand_for_the_whole_approach() -> None:
             # The palm's grasp site projects inside the image, 5 % of it from every edge.
             u, v = _project(view, view.data.site_xpos[grasp])
             assert 0.05 * W < u < 0.95 * W and 0.05 * H < v < 0.95 * H, (u, v)
-            # Every pixel of the hand is inside the frame: none touches the border.
             renderer = view.renderer
             renderer.enable_segmentation_rendering()
             renderer.update_scene(view.data, camera=view.camera)
             ids = renderer.render()
             renderer.disable_segmentation_rendering()
-            hand = np.isin(ids[..., 0], hand_geoms) & (ids[..., 1] == mujoco.mjtObj.mjOBJ_GEOM)
-            assert hand.sum() > 500
-            border = np.concatenate([hand[0], hand[-1], hand[:, 0], hand[:, -1]])
-            assert not border.any()
+            geom = ids[..., 1] == mujoco.mjtObj.mjOBJ_GEOM
+            # Every pixel of the hand and of the object is inside the frame: none touches the
+            # border.
+            for geoms in (hand_geoms, object_geoms):
+                shown = np.isin(ids[..., 0], geoms) & geom
+                assert shown.sum() > 200
+                border = np.concatenate([shown[0], shown[-1], shown[:, 0], shown[:, -1]])
+                assert not border.any()
     finally:
         view.close()
     # The cloud's orthographic box holds the same points.

@@ -33,6 +33,8 @@ from typing import TYPE_CHECKING, Any, TextIO
 import numpy as np
 from numpy.typing import NDArray
 
+from prosthesis_grasp._logging import log_to_stderr
+
 if TYPE_CHECKING:
     import mujoco
 
@@ -141,16 +143,34 @@ def _evaluate_row(
     return result.summary, result.records
 
 
-def _row(name: str, split: str, s: dict[str, Any]) -> str:
+#: Columns of the demo's table.
+TABLE_HEADER = (
+    "agent", "split", "episodes", "success", "95 % CI", "miss", "push", "drop", "table",
+    "early close", "timeout", "time to grasp (s)",
+)  # fmt: skip
+
+
+def _row(name: str, split: str, s: dict[str, Any]) -> list[str]:
+    """The table's cells for one agent and split: success as mean +/- std over the seeds, with
+    the Wilson interval of all the row's episodes pooled."""
+    from prosthesis_grasp.training.report import wilson_interval
+
     o = s["outcomes"]
     ttg = s["time_to_grasp"].get("median")
-    return (
-        f"| {name} | {split} | {s['episodes']} | "
-        f"{100 * s['success']['mean']:.1f} +/- {100 * s['success']['std']:.1f} % | "
-        f"{100 * o['miss']:.1f} % | {100 * o['push']:.1f} % | {100 * o['drop']:.1f} % | "
-        f"{100 * o['table_collision']:.1f} % | {100 * o['early_close']:.1f} % | "
-        f"{100 * o['timeout']:.1f} % | {'-' if ttg is None else f'{ttg:.2f}'} |"
-    )
+    episodes = int(s["episodes"])
+    low, high = wilson_interval(round(s["success"]["mean"] * episodes), episodes)
+    return [
+        name,
+        split,
+        str(episodes),
+        f"{100 * s['success']['mean']:.1f} +/- {100 * s['success']['std']:.1f} %",
+        f"{100 * low:.1f}-{100 * high:.1f} %",
+        *(
+            f"{100 * o[key]:.1f} %"
+            for key in ("miss", "push", "drop", "table_collision", "early_close", "timeout")
+        ),
+        "-" if ttg is None else f"{ttg:.2f}",
+    ]
 
 
 def choose_episodes(
@@ -641,6 +661,7 @@ def run_demo(
     from prosthesis_grasp.hands import mia_right
     from prosthesis_grasp.hands.render import save_preset_grid
     from prosthesis_grasp.policies.loading import PolicyNotFoundError, shipped_policy_dir
+    from prosthesis_grasp.training.report import markdown_table
 
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ConfigError(f"workers must be a positive integer; got {workers!r}")
@@ -654,7 +675,7 @@ def run_demo(
         logger.warning("%s; evaluating the scripted baselines only", exc)
     agents += ["rule_based", "close_at_goal"]
     jobs = [(name, split) for name in agents for split in ("seen", "unseen")]
-    rows: dict[tuple[str, str], str] = {}
+    rows: dict[tuple[str, str], list[str]] = {}
     video_jobs: list[tuple[str, EpisodeRecord, Future[EpisodePanel]]] = []
     # Spawned workers: each process imports MuJoCo and creates its renderers itself (a forked
     # GL context is not usable).
@@ -679,7 +700,7 @@ def run_demo(
             summary, records = futures[(name, split)].result()
             rows[(name, split)] = _row(name, split, summary)
             bar.update(len(records))
-            logger.info("%s", rows[(name, split)])
+            logger.info("%s", " | ".join(rows[(name, split)]))
             if name == agents[0]:
                 first += [(split, r) for r in records]
             if video and name == agents[0] and split == "unseen":
@@ -689,12 +710,7 @@ def run_demo(
                     future = pool.submit(record_panel, name, s, r.reset_seed, r.outcome)
                     video_jobs.append((s, r, future))
         panels = [job.result() for *_, job in video_jobs]
-    header = [
-        "| agent | split | episodes | success | miss | push | drop | table | early close |"
-        " timeout | time to grasp (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    table = "\n".join(header + [rows[job] for job in jobs])
+    table = "\n".join(markdown_table(TABLE_HEADER, [rows[job] for job in jobs]))
     report = out / "REPORT.md"
     report.write_text(
         "# prosthesis-grasp demo\n\nEMG trigger: simulated user, autonomous mode. "
@@ -722,19 +738,15 @@ def run_demo(
 
 
 def _handler(args: argparse.Namespace) -> int:
-    # Progress and notes go through logging: shown at INFO unless logging was set up already
-    # (importing dm_control lets absl give the root logger a handler, but not this level).
-    logging.basicConfig(level=logging.INFO, format="%(message)s")
-    package = logging.getLogger("prosthesis_grasp")
-    if package.level == logging.NOTSET:
-        package.setLevel(logging.INFO)
-    written = run_demo(
-        args.out,
-        episodes=args.episodes,
-        seeds=args.seeds,
-        video=args.video,
-        workers=args.workers,
-    )
+    # The demo's progress and notes are log records at INFO, shown as bare lines on stderr.
+    with log_to_stderr(logging.INFO):
+        written = run_demo(
+            args.out,
+            episodes=args.episodes,
+            seeds=args.seeds,
+            video=args.video,
+            workers=args.workers,
+        )
     report = next(p for p in written if p.name == "REPORT.md")
     table = [line for line in report.read_text().splitlines() if line.startswith("|")]
     print("\n".join(table))

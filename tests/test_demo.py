@@ -257,3 +257,34 @@ def test_workers_stderr_is_no_terminal_so_their_progress_bars_stay_off() -> None
         assert bar.disable
     with tqdm(total=3, file=Terminal(), disable=None) as bar:
         assert not bar.disable
+
+
+def test_demo_writes_report_video_and_picture(tmp_path: Path) -> None:
+    from prosthesis_grasp.demo import run_demo
+
+    # Two workers: the demo's own path (spawned processes, each with its env and renderer).
+    picture, report, video = run_demo(tmp_path, episodes=1, seeds=1, video=True, workers=2)
+    assert picture.stat().st_size > 10_000
+    import matplotlib.image
+
+    image = matplotlib.image.imread(picture)
+    assert image.std() > 0.05  # a real picture, not a blank canvas
+    text = report.read_text()
+    assert "| rule_based | seen | 1 |" in text and "| close_at_goal | unseen | 1 |" in text
+    # Every rate carries the Wilson 95 % interval of its episodes (one episode: 0-79 % or
+    # 21-100 %).
+    assert "| 95 % CI |" in text
+    assert re.search(r"\| (0\.0-79\.3|20\.7-100\.0) % \|", text)
+    assert video.suffix == ".gif" and video.stat().st_size > 10_000
+    assert (tmp_path / "rule_based" / "seen" / "eval.json").is_file()
+    # Rows in the order of the agents and splits, whichever worker finished first.
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "|---" not in line]
+    names = [tuple(cell.strip() for cell in row.split("|")[1:3]) for row in rows[1:]]
+    assert names[-4:] == [
+        ("rule_based", "seen"),
+        ("rule_based", "unseen"),
+        ("close_at_goal", "seen"),
+        ("close_at_goal", "unseen"),
+    ]
+    with pytest.raises(ConfigError, match=r"workers must be a positive integer; got 0"):
+        run_demo(tmp_path, episodes=1, workers=0)

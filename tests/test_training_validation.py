@@ -22,7 +22,7 @@ from prosthesis_grasp.training import robustness, warmstart
 from prosthesis_grasp.training import train as train_module
 from prosthesis_grasp.training.config import TrainConfig, env_kwarg_names, load_config
 from prosthesis_grasp.training.evaluation import EvalResult, evaluate, run_episodes
-from prosthesis_grasp.training.report import markdown_table
+from prosthesis_grasp.training.report import markdown_table, wilson_interval
 from prosthesis_grasp.training.train import train
 
 ENV_ID = "prosthesis_grasp/MiaGrasp-v0"
@@ -367,3 +367,16 @@ def test_progress_bars_on_a_terminal(tmp_path: Path, monkeypatch: pytest.MonkeyP
     assert "robustness: 100%" in terminal.getvalue() and "3/3" in terminal.getvalue()
     table = (tmp_path / "robustness.md").read_text(encoding="utf-8")
     assert "| action_noise=0.1 | 50.0 +/- 0.0 % | n/a |" in table
+
+
+def test_wilson_interval() -> None:
+    # Reference values of the Wilson score interval at z = 1.96 (Newcombe 1998, Stat. Med.
+    # 17:857-872, Table I: 0/10 -> 0.0000-0.2775; 5/10 by the same formula 0.2366-0.7634).
+    assert wilson_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=1e-4)
+    assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    low, high = wilson_interval(120, 160)
+    assert low < 0.75 < high and high - low == pytest.approx(0.134, abs=2e-3)
+    with pytest.raises(ConfigError, match=re.escape("got 11 of 10")):
+        wilson_interval(11, 10)
+    with pytest.raises(ConfigError, match=re.escape("got 0 of 0")):
+        wilson_interval(0, 0)

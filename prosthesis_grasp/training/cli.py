@@ -12,6 +12,7 @@ from typing import Any
 
 import yaml
 
+from prosthesis_grasp._logging import log_to_stderr
 from prosthesis_grasp.errors import ConfigError, ProsthesisGraspError
 
 __all__ = ["main", "parse_overrides", "register"]
@@ -44,20 +45,8 @@ def _log_progress(verbose: bool) -> Iterator[None]:
     if not verbose:
         yield
         return
-    from tqdm.contrib.logging import logging_redirect_tqdm
-
-    package = logging.getLogger("prosthesis_grasp")
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter("%(message)s"))
-    level = package.level
-    package.addHandler(handler)
-    package.setLevel(logging.INFO)
-    try:
-        with logging_redirect_tqdm(loggers=[package]):
-            yield
-    finally:
-        package.removeHandler(handler)
-        package.setLevel(level)
+    with log_to_stderr(logging.INFO):
+        yield
 
 
 def _train(args: argparse.Namespace) -> int:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ __all__ = [
     "plot_learning_curve",
     "plot_per_object",
     "read_monitor_logs",
+    "wilson_interval",
 ]
 
 
@@ -45,6 +47,27 @@ def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> list
             )
         lines.append("| " + " | ".join(cells) + " |")
     return lines
+
+
+def wilson_interval(successes: int, episodes: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a success rate (95 % for ``z`` 1.96), as fractions.
+
+    Unlike the normal approximation it stays inside [0, 1] and is not empty at 0 or all
+    successes, which matters for per-object rates over a handful of episodes.
+
+    Raises:
+        ConfigError: ``episodes`` below 1 or ``successes`` outside 0..episodes.
+    """
+    if episodes < 1 or not 0 <= successes <= episodes:
+        raise ConfigError(
+            f"a success rate needs 1 or more episodes and 0..episodes successes; got "
+            f"{successes} of {episodes}"
+        )
+    rate = successes / episodes
+    denominator = 1.0 + z * z / episodes
+    centre = (rate + z * z / (2 * episodes)) / denominator
+    half = z * math.sqrt(rate * (1 - rate) / episodes + z * z / (4 * episodes**2)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 def _pct(value: float | None) -> str:

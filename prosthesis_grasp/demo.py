@@ -64,8 +64,8 @@ DEMO_ENV = {"emg": "simulated", "autonomy": "autonomous"}
 #: Episodes per seed, and seeds, per split and agent: the report's (README) evaluation. At 40
 #: episodes and one seed the standard error of a rate near 60 % was 8 points and the demo's
 #: unseen rate fell 2 of them below the report's; 160 episodes give 4 points and the report's
-#: exact figures. Measured: the 960 episodes took 12.1 min with two workers on two cores, while
-#: a robustness sweep shared them.
+#: exact figures. Measured: the 960 episodes and the video take 6.2 min with two workers on
+#: two otherwise idle cores (AMD EPYC).
 DEMO_EPISODES = 80
 DEMO_SEEDS = 2
 #: Worker processes (this machine and CI have two cores); each builds its own env and renderer.

@@ -73,6 +73,21 @@ def test_cli_learning_rate_that_is_not_a_number(
     assert not (tmp_path / "run").exists()
 
 
+def test_cli_config_without_its_env_id_block(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # A flat file of hyperparameters, as other tools write them: the message says where they go.
+    config = tmp_path / "flat.yaml"
+    config.write_text("learning_rate: 3e-4\nn_envs: 1\n")
+    assert _train_cli(config, tmp_path / "run") == 2
+    assert capsys.readouterr().err == (
+        f"prosthesis-grasp: error: config {str(config)!r} has hyperparameters at the top level "
+        "(learning_rate, n_envs); a config maps env ids to blocks (rl-baselines3-zoo style): "
+        "put them under 'prosthesis_grasp/MiaGrasp-v0:'\n"
+    )
+    assert not (tmp_path / "run").exists()
+
+
 def test_yaml_exponent_number_is_a_number(tmp_path: Path) -> None:
     # YAML 1.1 (PyYAML) reads 3e-4 as the string '3e-4': its float pattern needs a dot.
     assert yaml.safe_load("learning_rate: 3e-4") == {"learning_rate": "3e-4"}

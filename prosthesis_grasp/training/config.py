@@ -27,7 +27,7 @@ import re
 import types
 import typing
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -469,6 +469,13 @@ def load_config(
         raise ConfigError(
             f"config {str(path)!r} must map env ids to hyperparameter blocks; got {data!r}"
         )
+    flat = sorted(str(key) for key in data if str(key) in _FIELD_NAMES)
+    if flat:
+        raise ConfigError(
+            f"config {str(path)!r} has hyperparameters at the top level ({', '.join(flat)}); "
+            f"a config maps env ids to blocks (rl-baselines3-zoo style): put them under "
+            f"'{DEFAULT_ENV_ID}:'"
+        )
     if env_id is None:
         if len(data) != 1:
             raise ConfigError(
@@ -483,3 +490,7 @@ def load_config(
     values = {**block, **(overrides or {})}
     values.setdefault("env_id", env_id)
     return TrainConfig.from_dict(values)
+
+
+#: The hyperparameter names a config block may hold.
+_FIELD_NAMES = frozenset(f.name for f in fields(TrainConfig))

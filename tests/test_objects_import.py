@@ -168,9 +168,23 @@ def test_wrong_units_two_metre_bottle(tmp_path: Path) -> None:
     path = trimesh.creation.cylinder(radius=0.3, height=2.0)
     path.export(tmp_path / "bottle_mm.stl")
     with pytest.raises(
-        MeshError, match=r"bottle_mm\.stl: largest extent 2 m exceeds 0\.5 m .*wrong units"
+        MeshError,
+        match=re.escape(
+            "bottle_mm.stl: largest extent 2 m exceeds 0.5 m, the largest hand-held object; "
+            "wrong units? pass a scale (0.001 for mm, 0.01 for cm)"
+        ),
     ):
         import_mesh(tmp_path / "bottle_mm.stl", "bottle")
+    # A bottle of 2 mm: below what the fingertips can hold, or a unit error the other way.
+    trimesh.creation.cylinder(radius=0.0003, height=0.002).export(tmp_path / "tiny.stl")
+    with pytest.raises(
+        MeshError,
+        match=re.escape(
+            "tiny.stl: largest extent 0.002 m is below 0.005 m, the smallest object the hand can "
+            "pick up; wrong units? pass a scale"
+        ),
+    ):
+        import_mesh(tmp_path / "tiny.stl", "bottle")
     # The same file in mm with the right scale imports.
     trimesh.creation.cylinder(radius=32.0, height=200.0).export(tmp_path / "mm.stl")
     assets = import_mesh(tmp_path / "mm.stl", "bottle", scale=0.001, mass=0.5)

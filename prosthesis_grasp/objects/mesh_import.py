@@ -60,9 +60,9 @@ from prosthesis_grasp.objects.geometry import (
 from prosthesis_grasp.objects.spec import (
     DEFAULT_MAX_APERTURE,
     MAX_MASS,
-    MAX_OBJECT_EXTENT,
     MIN_OBJECT_EXTENT,
     ContactParams,
+    check_object_extent,
 )
 
 __all__ = [
@@ -188,6 +188,11 @@ def _repair(path: Path, scale: float) -> trimesh.Trimesh:
             "all coordinates must be finite"
         )
     mesh = trimesh.Trimesh(vertices * scale, np.asarray(loaded.faces), process=False)
+    if float(np.ptp(vertices, axis=0).max()) * scale < MIN_OBJECT_EXTENT:
+        # Before merging: at that size merging and repair erase the mesh and would hide the
+        # unit error behind "degenerate" or "open" (the too-large side waits for the largest
+        # body to be chosen).
+        _unit_check(path, mesh)
     mesh.merge_vertices()
     mesh.update_faces(mesh.nondegenerate_faces() & mesh.unique_faces())
     mesh.remove_unreferenced_vertices()
@@ -335,18 +340,12 @@ def _one_body(path: Path, mesh: trimesh.Trimesh, largest_body: bool) -> trimesh.
 
 
 def _unit_check(path: Path, mesh: trimesh.Trimesh) -> None:
-    extents = np.asarray(mesh.extents, dtype=np.float64)
-    largest = float(extents.max())
-    if largest > MAX_OBJECT_EXTENT:
-        raise MeshError(
-            f"{path}: largest extent {largest:.4g} m exceeds {MAX_OBJECT_EXTENT:g} m for a "
-            f"hand-held object; wrong units? pass a scale (0.001 for mm, 0.01 for cm)"
-        )
-    if largest < MIN_OBJECT_EXTENT:
-        raise MeshError(
-            f"{path}: largest extent {largest:.4g} m is below {MIN_OBJECT_EXTENT:g} m; "
-            "wrong units? pass a scale (1000 for a mesh in km-scaled units)"
-        )
+    check_object_extent(
+        float(np.asarray(mesh.extents, dtype=np.float64).max()),
+        str(path),
+        too_large="wrong units? pass a scale (0.001 for mm, 0.01 for cm)",
+        too_small="wrong units? pass a scale (1000 for a mesh in km-scaled units)",
+    )
 
 
 @contextmanager

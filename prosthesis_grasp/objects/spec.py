@@ -56,6 +56,7 @@ __all__ = [
     "ContactParams",
     "ObjectMetadata",
     "ObjectSpec",
+    "check_object_extent",
     "load_collision",
     "load_hulls",
 ]
@@ -80,6 +81,34 @@ MAX_OBJECT_EXTENT = 0.5
 #: Smallest largest-extent accepted (m): a 5 mm object is below what the Mia can pick up (its
 #: fingertips are about 10 mm wide, reference URDF collision spheres) or a mesh in the wrong unit.
 MIN_OBJECT_EXTENT = 0.005
+
+
+def check_object_extent(largest: float, name: str, *, too_large: str, too_small: str) -> None:
+    """Refuse an object whose largest bounding-box extent (m) is outside the library's bounds.
+
+    One check for every place an object enters (mesh import, trajectory sampling), so that
+    they accept the same objects; each caller says what the user can do about it.
+
+    Args:
+        largest: the largest extent (m).
+        name: what the object is, for the message (a file, an object spec).
+        too_large: the remedy named when it exceeds :data:`MAX_OBJECT_EXTENT`.
+        too_small: the remedy named when it is below :data:`MIN_OBJECT_EXTENT`.
+
+    Raises:
+        MeshError: out of bounds; the message gives the extent, the bound and its reason.
+    """
+    if largest > MAX_OBJECT_EXTENT:
+        raise MeshError(
+            f"{name}: largest extent {largest:.4g} m exceeds {MAX_OBJECT_EXTENT:g} m, the "
+            f"largest hand-held object; {too_large}"
+        )
+    if largest < MIN_OBJECT_EXTENT:
+        raise MeshError(
+            f"{name}: largest extent {largest:.4g} m is below {MIN_OBJECT_EXTENT:g} m, the "
+            f"smallest object the hand can pick up; {too_small}"
+        )
+
 
 #: Physics timestep (s) for which the contact parameters are tuned (MuJoCo's default 2 ms).
 DROP_TIMESTEP = 0.002

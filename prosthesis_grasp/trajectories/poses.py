@@ -65,7 +65,7 @@ def check_object_mesh(
         MeshError: not a non-empty triangle mesh, a vertex is NaN or infinite, or the largest
             extent is out of range (the message gives the extent, the bound and its reason).
     """
-    from prosthesis_grasp.objects.spec import MAX_OBJECT_EXTENT, MIN_OBJECT_EXTENT
+    from prosthesis_grasp.objects.spec import check_object_extent
 
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise MeshError(f"{name} must be a non-empty trimesh.Trimesh; got {mesh!r}")
@@ -78,17 +78,12 @@ def check_object_mesh(
         )
     if not check_size:
         return
-    largest = float(np.ptp(vertices, axis=0).max())
-    if largest > MAX_OBJECT_EXTENT:
-        raise MeshError(
-            f"{name}: largest extent {largest:.4g} m exceeds {MAX_OBJECT_EXTENT:g} m, the "
-            "largest hand-held object; a mesh in mm or cm must be scaled to m"
-        )
-    if largest < MIN_OBJECT_EXTENT:
-        raise MeshError(
-            f"{name}: largest extent {largest:.4g} m is below {MIN_OBJECT_EXTENT:g} m, the "
-            "smallest object the hand can pick up; a mesh in another unit must be scaled to m"
-        )
+    check_object_extent(
+        float(np.ptp(vertices, axis=0).max()),
+        name,
+        too_large="a mesh in mm or cm must be scaled to m",
+        too_small="a mesh in another unit must be scaled to m",
+    )
 
 
 def object_center(mesh: trimesh.Trimesh) -> NDArray[np.float64]:

@@ -28,6 +28,7 @@ import numpy as np
 
 from prosthesis_grasp.envs import MiaGraspEnv
 from prosthesis_grasp.policies.baselines import make_baseline
+from prosthesis_grasp.training.report import markdown_table
 
 
 def _median_time(fn, repeats: int) -> float:
@@ -169,10 +170,11 @@ def main() -> None:
     )
     if args.episodes > 0:
         print(f"\nbaselines, {args.episodes} seeded episodes per split:")
-        print("| baseline | split | success | outcomes |")
-        print("|---|---|---|---|")
-        for (name, split), (rate, outcomes) in baseline_success(args.episodes).items():
-            print(f"| {name} | {split} | {100 * rate:.0f} % | {outcomes} |")
+        rows = [
+            (name, split, f"{100 * rate:.0f} %", outcomes)
+            for (name, split), (rate, outcomes) in baseline_success(args.episodes).items()
+        ]
+        print("\n".join(markdown_table(("baseline", "split", "success", "outcomes"), rows)))
 
 
 if __name__ == "__main__":

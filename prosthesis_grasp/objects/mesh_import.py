@@ -62,6 +62,7 @@ from prosthesis_grasp.objects.spec import (
     MAX_MASS,
     MIN_OBJECT_EXTENT,
     ContactParams,
+    check_finite_vertices,
     check_object_extent,
 )
 
@@ -181,12 +182,7 @@ def _repair(path: Path, scale: float) -> trimesh.Trimesh:
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise MeshError(f"{path}: not a triangle mesh (no faces found)")
     vertices = np.asarray(loaded.vertices, dtype=np.float64)
-    bad = ~np.isfinite(vertices).all(axis=1)
-    if bad.any():
-        raise MeshError(
-            f"{path}: {int(bad.sum())} of {len(vertices)} vertices are not finite (NaN or inf); "
-            "all coordinates must be finite"
-        )
+    check_finite_vertices(vertices, str(path), remedy="all coordinates must be finite")
     mesh = trimesh.Trimesh(vertices * scale, np.asarray(loaded.faces), process=False)
     if float(np.ptp(vertices, axis=0).max()) * scale < MIN_OBJECT_EXTENT:
         # Before merging: at that size merging and repair erase the mesh and would hide the

@@ -56,6 +56,7 @@ __all__ = [
     "ContactParams",
     "ObjectMetadata",
     "ObjectSpec",
+    "check_finite_vertices",
     "check_object_extent",
     "load_collision",
     "load_hulls",
@@ -107,6 +108,25 @@ def check_object_extent(largest: float, name: str, *, too_large: str, too_small:
         raise MeshError(
             f"{name}: largest extent {largest:.4g} m is below {MIN_OBJECT_EXTENT:g} m, the "
             f"smallest object the hand can pick up; {too_small}"
+        )
+
+
+def check_finite_vertices(vertices: NDArray[np.float64], name: str, *, remedy: str) -> None:
+    """Refuse a mesh with a NaN or infinite vertex coordinate (mesh import, trajectory sampling).
+
+    Args:
+        vertices: the mesh's vertices, (N, 3).
+        name: what the mesh is, for the message (a file, an object spec).
+        remedy: what the message asks of the coordinates.
+
+    Raises:
+        MeshError: giving how many of the vertices are not finite.
+    """
+    bad = ~np.isfinite(vertices).all(axis=1)
+    if bad.any():
+        raise MeshError(
+            f"{name}: {int(bad.sum())} of {len(vertices)} vertices are not finite (NaN or inf); "
+            f"{remedy}"
         )
 
 

@@ -65,17 +65,12 @@ def check_object_mesh(
         MeshError: not a non-empty triangle mesh, a vertex is NaN or infinite, or the largest
             extent is out of range (the message gives the extent, the bound and its reason).
     """
-    from prosthesis_grasp.objects.spec import check_object_extent
+    from prosthesis_grasp.objects.spec import check_finite_vertices, check_object_extent
 
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise MeshError(f"{name} must be a non-empty trimesh.Trimesh; got {mesh!r}")
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
-    bad = ~np.isfinite(vertices).all(axis=1)
-    if bad.any():
-        raise MeshError(
-            f"{name}: {int(bad.sum())} of {len(vertices)} vertices are not finite (NaN or inf); "
-            "every coordinate must be a finite number of m"
-        )
+    check_finite_vertices(vertices, name, remedy="every coordinate must be a finite number of m")
     if not check_size:
         return
     check_object_extent(

@@ -60,7 +60,24 @@ def _unwrapped(env: gym.Env) -> Any:
     return env.unwrapped
 
 
-class _Scripted:
+class _Baseline:
+    """SB3's ``predict`` signature over one hook, :meth:`_action`."""
+
+    def predict(
+        self,
+        observation: dict[str, NDArray],
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[NDArray, None]:
+        """The action for one observation, and ``None`` for the (absent) recurrent state."""
+        return self._action(observation), None
+
+    def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
+        raise NotImplementedError
+
+
+class _Scripted(_Baseline):
     """Common part: motor targets -> normalised velocity actions at full speed."""
 
     def __init__(self, env: gym.Env, thumb_lead: float = THUMB_LEAD) -> None:
@@ -145,36 +162,22 @@ class CloseAtGoalBaseline(_Scripted):
         self.target = self.full_closure(preset)
         self.open = np.zeros(len(self.low))
 
-    def predict(
-        self,
-        observation: dict[str, NDArray],
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[NDArray, None]:
-        """The action for one observation, and ``None`` for the (absent) recurrent state."""
+    def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
         self._new_episode(observation)
         if float(observation["task"][1]) <= 0.0:
-            return self._close(observation, self.target), None
-        return self._towards(observation, self.open), None
+            return self._close(observation, self.target)
+        return self._towards(observation, self.open)
 
 
-class RandomBaseline:
+class RandomBaseline(_Baseline):
     """Uniform random actions in the action space, from a seeded Generator."""
 
     def __init__(self, env: gym.Env, seed: int = 0) -> None:
         self.shape = env.action_space.shape
         self.rng = np.random.default_rng(seed)
 
-    def predict(
-        self,
-        observation: dict[str, NDArray],
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[NDArray, None]:
-        """The action for one observation, and ``None`` for the (absent) recurrent state."""
-        return self.rng.uniform(-1.0, 1.0, self.shape).astype(np.float32), None
+    def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
+        return self.rng.uniform(-1.0, 1.0, self.shape).astype(np.float32)
 
 
 class RuleBasedBaseline(_Scripted):
@@ -229,14 +232,7 @@ class RuleBasedBaseline(_Scripted):
         gap = np.min(np.linalg.norm(observed[:, None, :] - imagined[None, :, :], axis=2), axis=1)
         return observed[gap > HAND_MARGIN]
 
-    def predict(
-        self,
-        observation: dict[str, NDArray],
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[NDArray, None]:
-        """The action for one observation, and ``None`` for the (absent) recurrent state."""
+    def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
         if self._new_episode(observation):
             self.closing = None
         if self.closing is None:
@@ -249,8 +245,8 @@ class RuleBasedBaseline(_Scripted):
             if near or float(observation["task"][1]) <= 0.0:
                 self.closing = self.full_closure(self.preset)
         if self.closing is not None:
-            return self._close(observation, self.closing), None
-        return self._towards(observation, np.zeros(len(self.low))), None
+            return self._close(observation, self.closing)
+        return self._towards(observation, np.zeros(len(self.low)))
 
 
 #: Baselines by name: each a callable ``(env) -> baseline``.

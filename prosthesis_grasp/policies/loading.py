@@ -73,6 +73,10 @@ class LoadedPolicy:
             name = source.parent.name if source.name == MODEL_FILE else source.stem
         self.name = name
         self._config: TrainConfig | None = None
+        #: The shape of each observation key the model takes, checked at every predict().
+        self._obs_shapes: dict[str, tuple[int, ...]] = {
+            key: tuple(sub.shape) for key, sub in model.observation_space.spaces.items()
+        }
 
     @property
     def observation_space(self) -> Any:
@@ -143,7 +147,7 @@ class LoadedPolicy:
         Raises:
             ConfigError: not a dict, a key missing, or a shape other than the policy's.
         """
-        expected = self.observation_space.spaces
+        expected = self._obs_shapes
         if not isinstance(observation, Mapping):
             raise ConfigError(
                 f"policy {self.name!r} takes a dict observation with keys "
@@ -156,10 +160,9 @@ class LoadedPolicy:
                 f"{_space_shapes(self.observation_space)}; {_MAKE_ENV_HINT}"
             )
         selected: dict[str, Any] = {}
-        for key, sub in expected.items():
+        for key, want in expected.items():
             value = observation[key]
             shape = tuple(np.shape(value))
-            want = tuple(sub.shape)
             if shape != want and shape[1:] != want:
                 raise ConfigError(
                     f"observation {key!r} has shape {shape}; policy {self.name!r} takes {want} "

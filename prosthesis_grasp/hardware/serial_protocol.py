@@ -22,6 +22,7 @@ from prosthesis_grasp.errors import ConfigError, ProtocolError
 from prosthesis_grasp.hardware.transmission import MAX_SPEED_UNITS, MOTOR_IDS, MOTOR_NAMES
 
 __all__ = [
+    "COMMAND_BYTES",
     "COMMAND_TERMINATOR",
     "GRASP_CODES",
     "REPLY_TERMINATOR",
@@ -62,6 +63,8 @@ GRASP_CODES: dict[str, str] = {
 STREAM_CODES: dict[str, str] = {"positions": "P", "speeds": "S", "analog": "A", "currents": "C"}
 _GRASP_ACTIONS: dict[str, str] = {"close": "A", "open": "a", "partial": "M"}
 _COMMAND_LENGTH = 16
+#: Bytes of every command on the line: 16 characters, then the terminator.
+COMMAND_BYTES = _COMMAND_LENGTH + len(COMMAND_TERMINATOR)
 _KEEP_ALIVE_BODY = "@?AreYouPlugged?"
 _ID_TO_MOTOR = {str(v): k for k, v in MOTOR_IDS.items()}
 # Reply value ranges: positions as commanded (docs/MIA_HAND.md), speeds two digits as read by

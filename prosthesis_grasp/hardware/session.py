@@ -47,12 +47,10 @@ from prosthesis_grasp.hardware.presets import preset_units
 from prosthesis_grasp.hardware.realtime import LoopStats, RealtimeLoop, Tick
 from prosthesis_grasp.hardware.safety import Fault
 from prosthesis_grasp.hardware.serial_protocol import (
+    COMMAND_BYTES,
     STREAM_CODES,
-    KeepAliveCommand,
     PositionCommand,
     SpeedCommand,
-    StreamCommand,
-    encode_command,
 )
 from prosthesis_grasp.hardware.transmission import MOTOR_NAMES, units_to_rad
 from prosthesis_grasp.hardware.transport import MIA_BAUD_RATE
@@ -96,18 +94,12 @@ COMMANDS_PER_TIMEOUT = 2
 #: Bytes per second of the hand's serial link: 115200 baud, 10 bits a byte (start, 8 data, stop;
 #: docs/MIA_HAND.md, "Serial protocol").
 SERIAL_BYTES_PER_S = MIA_BAUD_RATE / 10
-#: Bytes of one position command on that link (18, terminator included).
-POSITION_COMMAND_BYTES = len(encode_command(PositionCommand(MOTOR_NAMES[0], 0)))
-#: Link bytes per second of the driver's keep-alive and its stream switches, every 500 ms.
-KEEPALIVE_BYTES_PER_S = (
-    len(encode_command(KeepAliveCommand()))
-    + sum(len(encode_command(StreamCommand(stream, True))) for stream in STREAM_CODES)
-) / KEEPALIVE_PERIOD_S
+#: Link bytes per second of the driver's keep-alive and the stream switches it re-sends with it
+#: (the bridge switches every stream on), once per KEEPALIVE_PERIOD_S.
+KEEPALIVE_BYTES_PER_S = (1 + len(STREAM_CODES)) * COMMAND_BYTES / KEEPALIVE_PERIOD_S
 #: Highest loop rate, Hz: one position command per motor each cycle fills the rest of the link
 #: (210 Hz). Faster, commands queue up behind the serial line and arrive ever later.
-MAX_RATE_HZ = (SERIAL_BYTES_PER_S - KEEPALIVE_BYTES_PER_S) / (
-    len(MOTOR_NAMES) * POSITION_COMMAND_BYTES
-)
+MAX_RATE_HZ = (SERIAL_BYTES_PER_S - KEEPALIVE_BYTES_PER_S) / (len(MOTOR_NAMES) * COMMAND_BYTES)
 #: Largest fraction of a run's cycles that may overrun their period before the run has failed.
 MAX_OVERRUN_FRACTION = 0.05
 #: Fault bits of the bridge's safety layer that make a run a failure (the stop and cancel

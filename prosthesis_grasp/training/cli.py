@@ -6,7 +6,7 @@ import argparse
 import contextlib
 import logging
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -38,15 +38,10 @@ def parse_overrides(items: list[str] | None) -> dict[str, Any]:
     return values
 
 
-@contextlib.contextmanager
-def _log_progress(verbose: bool) -> Iterator[None]:
+def _log_progress(verbose: bool) -> contextlib.AbstractContextManager[None]:
     """With ``verbose``, show the library's ``INFO`` log (each episode, each stage of a run) on
     stderr, written above any progress bar."""
-    if not verbose:
-        yield
-        return
-    with log_to_stderr(logging.INFO):
-        yield
+    return log_to_stderr(logging.INFO) if verbose else contextlib.nullcontext()
 
 
 def _train(args: argparse.Namespace) -> int:

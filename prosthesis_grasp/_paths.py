@@ -19,10 +19,13 @@ import atexit
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from functools import cache
 from importlib import resources
 from importlib.abc import Traversable
 from pathlib import Path
+from typing import IO
 
 import platformdirs
 
@@ -30,6 +33,7 @@ __all__ = [
     "APP_NAME",
     "CACHE_DIR_ENV",
     "DATA_DIR_ENV",
+    "atomic_write",
     "resource_dir",
     "user_cache_dir",
     "user_data_dir",
@@ -86,3 +90,19 @@ def resource_dir(package: str, name: str) -> Path:
     atexit.register(shutil.rmtree, copy, ignore_errors=True)
     _copy_tree(folder, copy)
     return copy
+
+
+@contextmanager
+def atomic_write(path: Path) -> Iterator[IO[bytes]]:
+    """Open a temporary file beside ``path`` for writing (binary) and, when the block ends
+    without an error, rename it to ``path`` (``os.replace``): a reader sees the old file or the
+    whole new one, never part of it. On any error the temporary file is removed and ``path``
+    is left as it was. ``path``'s folder must exist.
+    """
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            yield handle
+        os.replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)

@@ -42,7 +42,7 @@ import yaml
 from filelock import FileLock, Timeout
 
 from prosthesis_grasp._checks import check_choice
-from prosthesis_grasp._paths import resource_dir, user_data_dir
+from prosthesis_grasp._paths import atomic_write, resource_dir, user_data_dir
 from prosthesis_grasp.errors import ConfigError, DataFormatError
 from prosthesis_grasp.objects.assets import ObjectAssets
 from prosthesis_grasp.objects.spec import CATEGORIES, ObjectSpec
@@ -263,14 +263,8 @@ class Catalog:
 
     def _write_yaml(self) -> None:
         text = yaml.safe_dump(self.to_dict(), sort_keys=False, width=100)
-        fd, tmp = tempfile.mkstemp(dir=self.root, prefix=".catalog-", suffix=".yaml.tmp")
-        try:
-            with os.fdopen(fd, "w") as handle:
-                handle.write(text)
-            os.replace(tmp, self.root / CATALOG_FILE)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        with atomic_write(self.root / CATALOG_FILE) as handle:
+            handle.write(text.encode())
 
     def _is_shipped(self) -> bool:
         return self.root.resolve() == SHIPPED_CATALOG_DIR.resolve() and self.base is None

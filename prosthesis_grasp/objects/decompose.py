@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from dataclasses import asdict, dataclass
 from importlib import metadata
 from pathlib import Path
@@ -22,7 +20,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_range
-from prosthesis_grasp._paths import user_cache_dir
+from prosthesis_grasp._paths import atomic_write, user_cache_dir
 from prosthesis_grasp.errors import ConfigError, MeshError
 
 __all__ = [
@@ -182,12 +180,6 @@ def decompose(
         arrays[f"v{i}"] = np.asarray(hull.vertices)
         arrays[f"f{i}"] = np.asarray(hull.faces)
     # Written to a temporary file and renamed: a reader never sees a half-written entry.
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".npz.tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            np.savez(handle, **arrays)  # type: ignore[arg-type]
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(path) as handle:
+        np.savez(handle, **arrays)  # type: ignore[arg-type]
     return Decomposition(hulls, cache_hit=False, path=path)

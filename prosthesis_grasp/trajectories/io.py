@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from prosthesis_grasp._paths import atomic_write
 from prosthesis_grasp.errors import ConfigError, DataFormatError
 from prosthesis_grasp.trajectories.trajectory import Trajectory
 from prosthesis_grasp.transforms import Pose
@@ -189,16 +190,12 @@ def save_trajectories(
     # The stub's keyword ``allow_pickle: bool`` could be filled by a ``**dict`` of arrays, so
     # mypy rejects the unpacking; the names here are the schema's, never ``allow_pickle``.
     savez: Callable[..., None] = np.savez_compressed
-    part = out.with_name(f".{out.name}.{os.getpid()}.part")
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
-        with part.open("wb") as handle:
+        with atomic_write(out) as handle:
             savez(handle, **arrays)
-        os.replace(part, out)
     except OSError as exc:
         raise ConfigError(f"cannot write trajectory file {str(out)!r}: {exc}") from exc
-    finally:
-        part.unlink(missing_ok=True)
     return out
 
 

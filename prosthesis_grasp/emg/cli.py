@@ -104,8 +104,7 @@ def _replay(args: argparse.Namespace) -> int:
         rec = load_csv(path, names, args.scale)
     rec = resample(rec, args.rate)
     config = TriggerConfig.for_rate(rec.fs_hz, mode=args.mode)
-    check_rest_span(rec, args.rest, config.processing)
-    rest = rec.samples[span_slice(rec, args.rest, "rest")]
+    rest = rec.samples[check_rest_span(rec, args.rest, config.processing)]
     mvc = rec.samples if args.mvc is None else rec.samples[span_slice(rec, args.mvc, "MVC")]
     calibration = calibrate(rest, mvc, config.processing, config.detector)
     trigger = EmgTrigger(config, calibration)

@@ -426,13 +426,16 @@ def check_rest_span(
     span: tuple[float, float],
     processing: ProcessingConfig,
     max_activity: float = REST_MAX_ACTIVITY,
-) -> None:
-    """Refuse a rest span that overlaps muscle activity.
+) -> slice:
+    """The samples of a rest span (:func:`span_slice`); refuse one that overlaps muscle activity.
 
     The envelope of the whole recording (``processing``, the first :data:`SETTLE_S` dropped) is
     compared, per channel, with its quiet level (the :data:`QUIET_QUANTILE` quantile) and its
     peak: inside the rest span the envelope must stay below
     ``quiet + max_activity * (peak - quiet)``.
+
+    Returns:
+        The span's slice of ``recording.samples``.
 
     Raises:
         ConfigError: the span is outside the recording (:func:`span_slice`), or the envelope
@@ -448,12 +451,12 @@ def check_rest_span(
     activity = (envelope - quiet) / np.maximum(peak - quiet, np.finfo(float).tiny)
     lo = max(rest.start, skip)
     if lo >= rest.stop:
-        return
+        return rest
     inside = activity[lo : rest.stop]
     k, channel = (int(v) for v in np.unravel_index(int(np.argmax(inside)), inside.shape))
     level = float(inside[k, channel])
     if level <= max_activity:
-        return
+        return rest
     active = activity[:, channel] > max_activity
     i = j = lo + k
     while i > skip and active[i - 1]:

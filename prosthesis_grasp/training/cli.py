@@ -77,6 +77,18 @@ def _env_overrides(args: argparse.Namespace) -> dict[str, Any]:
     return {name: getattr(args, name) for name in _ENV_OPTIONS if getattr(args, name) is not None}
 
 
+def _agent_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The agent and episodes ``eval`` and ``robustness`` share."""
+    return {
+        "policy": args.policy,
+        "baseline": args.baseline,
+        "split": args.split,
+        "episodes": args.episodes,
+        "seeds": args.seeds,
+        "base_seed": args.seed,
+    }
+
+
 def _default_out(args: argparse.Namespace, command: str) -> Path:
     if args.out is not None:
         return args.out
@@ -94,12 +106,7 @@ def _eval(args: argparse.Namespace) -> int:
     with _log_progress(args.verbose):
         result = evaluate(
             out,
-            policy=args.policy,
-            baseline=args.baseline,
-            split=args.split,
-            episodes=args.episodes,
-            seeds=args.seeds,
-            base_seed=args.seed,
+            **_agent_options(args),
             env_overrides=_env_overrides(args),
             env_id=args.env_id,
         )
@@ -115,12 +122,7 @@ def _robustness(args: argparse.Namespace) -> int:
     with _log_progress(args.verbose):
         robustness_sweep(
             out,
-            policy=args.policy,
-            baseline=args.baseline,
-            split=args.split,
-            episodes=args.episodes,
-            seeds=args.seeds,
-            base_seed=args.seed,
+            **_agent_options(args),
             noise_levels=args.noise,
             cameras=args.cameras,
         )

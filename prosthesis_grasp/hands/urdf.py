@@ -166,13 +166,13 @@ def _geoms(
 ) -> list[GeomSpec]:
     link_name = str(link.get("name"))
     geoms: list[GeomSpec] = []
+    # A geom's role is the URDF element it comes from.
     roles: tuple[GeomRole, ...] = ("collision", "visual")
     for role in roles:
-        tag = role
-        for index, element in enumerate(link.findall(tag)):
+        for index, element in enumerate(link.findall(role)):
             geometry = element.find("geometry")
             if geometry is None or len(geometry) == 0:
-                raise ModelError(f"URDF link {link_name!r}: a <{tag}> has no geometry")
+                raise ModelError(f"URDF link {link_name!r}: a <{role}> has no geometry")
             shape = geometry[0]
             pose = _origin(element)
             name = f"{link_name}_{role}_{index}"

@@ -247,12 +247,6 @@ def _import(args: argparse.Namespace) -> int:
     return 0
 
 
-_CATALOG_HELP = (
-    "catalog folder for object names, read alone (default: the shipped catalog and the user's "
-    "imports, as `objects list` shows)"
-)
-
-
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``trajectories sample``, ``plot`` and ``import`` to the ``prosthesis-grasp`` parser."""
     parser = subparsers.add_parser(
@@ -274,25 +268,21 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     sample.add_argument("--config", default=None, help="YAML file of TrajectoryConfig fields")
     sample.add_argument("--plot", type=Path, default=None, help="also write a 3-D plot (PNG)")
-    sample.add_argument(
-        "--catalog",
-        type=Path,
-        default=None,
-        help=_CATALOG_HELP,
-    )
     sample.set_defaults(handler=_sample)
     plot = commands.add_parser("plot", help="3-D plot of trajectories from an .npz file")
     plot.add_argument("path", type=Path, help=".npz file written by `trajectories sample`")
     plot.add_argument("--out", required=True, type=Path, help="output image (PNG)")
     plot.add_argument("--object", default=None, help="object spec (default: the file's)")
     plot.add_argument("--max", type=int, default=50, help="most trajectories drawn (default 50)")
-    plot.add_argument(
-        "--catalog",
-        type=Path,
-        default=None,
-        help=_CATALOG_HELP,
-    )
     plot.set_defaults(handler=_plot)
+    for command in (sample, plot):
+        command.add_argument(
+            "--catalog",
+            type=Path,
+            default=None,
+            help="catalog folder for object names, read alone (default: the shipped catalog and "
+            "the user's imports, as `objects list` shows)",
+        )
     imp = commands.add_parser(
         "import", help="resample a recorded trajectory (CSV: time,x,y,z,qw,qx,qy,qz) to .npz"
     )

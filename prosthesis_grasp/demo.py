@@ -363,12 +363,13 @@ def cloud_image(
     v = np.round(height / 2 - scale * local[:, 1]).astype(np.int64)
     # Far points first, so nearer ones are drawn over them.
     order = np.argsort(-local[:, 2])
+    u, v, imagined = u[order], v[order], imagined[order]
     colours = np.where(imagined[:, None], IMAGINED_COLOUR, OBSERVED_COLOUR).astype(np.uint8)
     for du in (-1, 0, 1):
         for dv in (-1, 0, 1):
-            uu, vv = u[order] + du, v[order] + dv
+            uu, vv = u + du, v + dv
             inside = (uu >= 0) & (uu < width) & (vv >= 0) & (vv < height)
-            image[vv[inside], uu[inside]] = colours[order][inside]
+            image[vv[inside], uu[inside]] = colours[inside]
     _text(image, (6, 4), "fused cloud", (60, 60, 60))
     _text(image, (6, height - 28), "camera points", OBSERVED_COLOUR)
     _text(image, (6, height - 15), "imagined hand points", IMAGINED_COLOUR)

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import logging
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
+
+# The recorded-CSV helpers of the replay tests (tests/ is on sys.path under pytest).
+from test_trajectories_io import mocap_rows, write_csv
 
 from prosthesis_grasp.cli import main
 from prosthesis_grasp.errors import ConfigError, MeshError, UnknownNameError
@@ -34,22 +36,6 @@ from prosthesis_grasp.trajectories.replay import (
 from prosthesis_grasp.trajectories.timing import phase, phase_rate
 
 SPHERE = "sphere:radius=0.04"
-HEADER = "time,x,y,z,qw,qx,qy,qz"
-
-
-def write_csv(path: Path, rows: np.ndarray) -> Path:
-    lines = [HEADER] + [",".join(repr(float(v)) for v in row) for row in rows]
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    return path
-
-
-def mocap_rows(rate: float = 100.0, duration: float = 2.0, t0: float = 5.0) -> np.ndarray:
-    """A straight line at constant velocity while turning about world z at a constant rate."""
-    t = np.arange(int(duration * rate) + 1) / rate
-    p = np.array([0.4, -0.1, 0.3]) + t[:, None] * np.array([-0.1, 0.05, -0.08])
-    half = 0.5 * 0.8 * t  # 0.8 rad/s
-    q = np.stack([np.cos(half), 0 * t, 0 * t, np.sin(half)], axis=1)
-    return np.column_stack([t + t0, p, q])
 
 
 def cli_error(capsys: pytest.CaptureFixture[str], *argv: str) -> str:

@@ -39,16 +39,19 @@ class MassProperties:
         com: centre of mass (m), shape (3,).
         inertia: MuJoCo ``fullinertia`` (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) about the centre of mass
             for the given mass (kg m^2).
-        from_hulls: True when the union of the convex hulls gave the solid (the visual mesh
-            encloses none, see :func:`solid_of`).
         basis: what gave the solid, one of :data:`SOLID_BASES`.
     """
 
     volume: float
     com: NDArray[np.float64]
     inertia: NDArray[np.float64]
-    from_hulls: bool
-    basis: str = "visual mesh"
+    basis: str
+
+    @property
+    def from_hulls(self) -> bool:
+        """True when the union of the convex hulls gave the solid (the visual mesh encloses
+        none, see :func:`solid_of`)."""
+        return self.basis == "hulls"
 
 
 #: What :func:`solid_of` takes as an object's solid, in the order it tries them.
@@ -199,9 +202,7 @@ def mass_properties(
     com = np.asarray(solid.mesh.center_mass, dtype=np.float64)
     # trimesh's moment_inertia is about the centre of mass for density 1.
     tensor = np.asarray(solid.mesh.moment_inertia, dtype=np.float64) * (mass / volume)
-    return MassProperties(
-        volume, com, _six(tensor), from_hulls=solid.basis == "hulls", basis=solid.basis
-    )
+    return MassProperties(volume, com, _six(tensor), basis=solid.basis)
 
 
 def critical_dimension(vertices: NDArray[np.float64]) -> float:

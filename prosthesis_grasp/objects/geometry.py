@@ -114,6 +114,12 @@ def _is_closed_surface(mesh: trimesh.Trimesh) -> bool:
     return bool(np.array_equal(forward, backward))
 
 
+def _non_manifold_edges(mesh: trimesh.Trimesh) -> int:
+    """Number of edges of ``mesh`` shared by more than two faces."""
+    _, counts = np.unique(np.asarray(mesh.edges_sorted), axis=0, return_counts=True)
+    return int(np.sum(counts > 2))
+
+
 def closed_solid(visual: trimesh.Trimesh) -> Solid | None:
     """Return the solid a closed visual mesh bounds, or ``None`` when it encloses none (open).
 
@@ -135,8 +141,7 @@ def closed_solid(visual: trimesh.Trimesh) -> Solid | None:
         and visual.volume > 0.0
     ):
         return Solid(visual, "visual mesh")
-    _, counts = np.unique(np.asarray(visual.edges_sorted), axis=0, return_counts=True)
-    non_manifold = int(np.sum(counts > 2))
+    non_manifold = _non_manifold_edges(visual)
     shells = list(visual.split(only_watertight=False))
     if len(shells) > 1 and all(p.is_watertight and p.volume > 0.0 for p in shells):
         try:
@@ -169,11 +174,10 @@ def solid_of(visual: trimesh.Trimesh, hulls: Sequence[NDArray[np.float64]]) -> S
     closed = closed_solid(visual)
     if closed is not None:
         return closed
-    _, counts = np.unique(np.asarray(visual.edges_sorted), axis=0, return_counts=True)
     return Solid(
         solid_of_hulls(hulls),
         "hulls",
-        non_manifold_edges=int(np.sum(counts > 2)),
+        non_manifold_edges=_non_manifold_edges(visual),
         shell_count=int(visual.body_count),
     )
 

@@ -11,7 +11,12 @@ from scipy.spatial.transform import Slerp
 
 from prosthesis_grasp._checks import check_choice, check_positive, check_range
 from prosthesis_grasp.errors import DataFormatError
-from prosthesis_grasp.trajectories.trajectory import WORKSPACE_LIMIT, Trajectory, root_from_tool
+from prosthesis_grasp.trajectories.trajectory import (
+    WORKSPACE_LIMIT,
+    Trajectory,
+    first_outside_workspace,
+    root_from_tool,
+)
 from prosthesis_grasp.transforms import Pose, quat_from_scipy, quat_to_scipy
 
 __all__ = [
@@ -252,9 +257,8 @@ def load_csv_trajectory(
     if values.shape[0] < 2:
         raise TooFewSamplesError(f"{source}: {values.shape[0]} samples; a trajectory needs >= 2")
     t, p, q = values[:, 0], values[:, 1:4], values[:, 4:8]
-    outside = np.any(np.abs(p) > WORKSPACE_LIMIT, axis=1)
-    if np.any(outside):
-        k = int(np.flatnonzero(outside)[0])
+    k = first_outside_workspace(p)
+    if k is not None:
         raise PositionRangeError(
             f"{source}: line {lines[k]}: position {p[k].tolist()} m lies more than "
             f"{WORKSPACE_LIMIT:g} m from the world origin in x, y or z; positions must be in m "

@@ -22,6 +22,7 @@ __all__ = [
     "Trajectory",
     "TrajectorySample",
     "check_workspace",
+    "first_outside_workspace",
     "root_from_tool",
     "tool_from_root",
 ]
@@ -35,6 +36,13 @@ UNIT_QUAT_TOL = 1e-9
 WORKSPACE_LIMIT = 10.0
 
 
+def first_outside_workspace(positions: NDArray[np.float64]) -> int | None:
+    """Return the index of the first row of ``positions`` (m, ``(N, 3)``) with a coordinate
+    beyond :data:`WORKSPACE_LIMIT`, or ``None`` when all lie within it."""
+    outside = np.flatnonzero(np.any(np.abs(positions) > WORKSPACE_LIMIT, axis=-1))
+    return int(outside[0]) if len(outside) else None
+
+
 def check_workspace(what: str, positions: NDArray[np.float64]) -> None:
     """Check that every coordinate of ``positions`` (m, ``(N, 3)``) is within
     :data:`WORKSPACE_LIMIT` of the world origin.
@@ -42,9 +50,8 @@ def check_workspace(what: str, positions: NDArray[np.float64]) -> None:
     Raises:
         ConfigError: naming the first sample outside, its position and the bound.
     """
-    outside = np.any(np.abs(positions) > WORKSPACE_LIMIT, axis=-1)
-    if np.any(outside):
-        k = int(np.flatnonzero(outside)[0])
+    k = first_outside_workspace(positions)
+    if k is not None:
         raise ConfigError(
             f"{what} must lie within {WORKSPACE_LIMIT:g} m of the world origin in x, y and z "
             f"(the scene and a motion-capture room fit; farther is another unit such as mm, "

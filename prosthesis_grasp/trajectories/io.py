@@ -6,7 +6,7 @@ import json
 import os
 import tempfile
 import zipfile
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -187,13 +187,11 @@ def save_trajectories(
     }
     for name in _ARRAYS:
         arrays[name] = np.concatenate([getattr(t, name) for t in items], axis=0)
-    # The stub's keyword ``allow_pickle: bool`` could be filled by a ``**dict`` of arrays, so
-    # mypy rejects the unpacking; the names here are the schema's, never ``allow_pickle``.
-    savez: Callable[..., None] = np.savez_compressed
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         with atomic_write(out) as handle:
-            savez(handle, **arrays)
+            # The stub's ``allow_pickle: bool`` keyword makes mypy reject a ``**dict`` of arrays.
+            np.savez_compressed(handle, **arrays)  # type: ignore[arg-type]
     except OSError as exc:
         raise ConfigError(f"cannot write trajectory file {str(out)!r}: {exc}") from exc
     return out

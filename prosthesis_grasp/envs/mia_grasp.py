@@ -609,6 +609,45 @@ class MiaGraspEnv(gym.Env, EzPickle):
             ConfigError: before the first reset(), after a reset() that raised, or an action of
                 the wrong shape or with NaN / infinite values.
         """
+        reward, terminated, info, contacts = self._advance(action)
+        if contacts is None:  # unstable: the last observation stands
+            obs = self._last_obs if self._last_obs is not None else self.observation_space.sample()
+        else:
+            obs = self._observation(contacts)
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, terminated, False, info
+
+    def advance(self, action: NDArray) -> tuple[float, bool, dict[str, Any]]:
+        """Advance one control step as :meth:`step` does, without building the observation.
+
+        For a plant whose observation is made elsewhere: the hardware bridge renders the wrist
+        camera itself and builds the policy's observation from what the hand reports. The
+        physics, the trigger, the reward and the outcome are :meth:`step`'s; only the
+        observation's draws (its noise) are not taken.
+
+        Returns:
+            ``(reward, terminated, info)`` as :meth:`step` returns them.
+
+        Raises:
+            ConfigError: as :meth:`step`.
+        """
+        reward, terminated, info, _ = self._advance(action)
+        return reward, terminated, info
+
+    @property
+    def episode_time(self) -> float:
+        """Time since the episode's reset, s."""
+        return self._time
+
+    @property
+    def goal_time(self) -> float:
+        """Episode time at which the approach reaches its goal, s (0 before a reset)."""
+        return float(self.judge.t_goal) if self._scene is not None else 0.0
+
+    def _advance(self, action: NDArray) -> tuple[float, bool, dict[str, Any], Contacts | None]:
+        """One control step's physics, trigger and judge; the step's contacts (``None`` when
+        the simulation went unstable)."""
         if self._scene is None or self.data is None:
             raise ConfigError("step() before reset(): call reset() first")
         if not self._episode_ready:
@@ -656,17 +695,15 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._step_index += 1
 
         if self._unstable():
-            return self._finish_unstable()
+            reward, terms = self.judge.unstable()
+            return reward, True, {"reward_terms": terms, **self._final_info(Outcome.UNSTABLE)}, None
         self.gate.advance(self.control_dt)
         contacts = self.contacts.read(data)
         reward, terms, outcome = self.judge.update(contacts, a, self._time)
-        obs = self._observation(contacts)
         info: dict[str, Any] = {"reward_terms": terms}
         if outcome is not None:
             info.update(self._final_info(outcome))
-        if self.render_mode == "human":
-            self.render()
-        return obs, reward, outcome is not None, False, info
+        return reward, outcome is not None, info, contacts
 
     def _checked_action(self, action: NDArray) -> NDArray[np.float64]:
         """The action as a new float64 array, checked for shape and finiteness and clipped to
@@ -749,12 +786,6 @@ class MiaGraspEnv(gym.Env, EzPickle):
         finite = bool(np.isfinite(data.qpos).all())
         bounded = finite and np.abs(data.qvel).max() < _STATE_LIMIT
         return not bounded or self._warning_count() > self._baseline_warnings
-
-    def _finish_unstable(self) -> tuple[dict[str, NDArray], float, bool, bool, dict[str, Any]]:
-        obs = self._last_obs if self._last_obs is not None else self.observation_space.sample()
-        reward, terms = self.judge.unstable()
-        info = {"reward_terms": terms, **self._final_info(Outcome.UNSTABLE)}
-        return obs, reward, True, False, info
 
     def _final_info(self, outcome: Outcome) -> dict[str, Any]:
         info: dict[str, Any] = {

@@ -63,7 +63,7 @@ def test_watchdog_fires_within_its_period_and_holds():
 
 
 def test_watchdog_open_action_opens_the_hand():
-    clock, plant, safe = make(SafetyConfig(watchdog_timeout_s=0.1, watchdog_action="open"))
+    clock, plant, safe = make(SafetyConfig(watchdog_timeout_s=0.1, safe_state="open"))
     run(clock, safe, 0.6, each=lambda: safe.set_positions([200, 200, -200]))
     assert plant.positions()[1] > 150
     run(clock, safe, 1.0)
@@ -155,8 +155,8 @@ def test_stop_and_cancel_win_over_motion():
 
 
 def test_safety_config_errors():
-    with pytest.raises(UnknownNameError, match="no watchdog action 'drop'; watchdog actions are"):
-        SafetyConfig(watchdog_action="drop")
+    with pytest.raises(UnknownNameError, match="no safe state 'drop'; safe states are"):
+        SafetyConfig(safe_state="drop")
     with pytest.raises(
         ConfigError, match=r"watchdog_timeout_s must be finite and positive; got 0\.0"
     ):

@@ -1,14 +1,25 @@
 """CAN side of the hand: the project's message set (``mia_can.dbc``), :class:`CanBridge` between a
 CAN bus and a hand, and :class:`CanHandClient`, the API an embedded controller drives it with.
 
-Any python-can bus works (socketcan, pcan, kvaser, slcan, virtual): pass the ``can.BusABC``.
-Frames are encoded and decoded with cantools. The bridge validates every frame (known id, exact
-length, every signal in range), counts and drops the rest, and puts a
-:class:`~prosthesis_grasp.hardware.safety.SafeHand` between the bus and the hand.
+Any python-can bus works (socketcan, pcan, kvaser, slcan, virtual): pass the ``can.BusABC``, or
+an endpoint of one shared handle (:mod:`prosthesis_grasp.hardware.bus`) when the bridge and the
+client run in one process. Frames are encoded and decoded with cantools. The bridge validates
+every frame (known id, exact length, every signal in range), counts and drops the rest, and puts
+a :class:`~prosthesis_grasp.hardware.safety.SafeHand` between the bus and the hand.
+
+The DBC is the source of truth: the MODE, GRASP and ACTION enumerations are its value tables,
+the periods its ``GenMsgCycleTime`` attributes, the ranges the client clips to and the bridge
+validates are its signal ranges.
+
+A bus send or receive that raises (``can.CanError``, ``OSError``) does not stop the bridge: it
+latches ``BUS_ERROR`` in the safety layer (the hand goes to its safe state over the serial
+link), logs the reason (kept in :attr:`CanBridge.fault_reason`), counts the error and keeps
+servicing the hand.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -33,30 +44,95 @@ from prosthesis_grasp.hardware.transmission import rad_to_units, speed_units_to_
 
 __all__ = [
     "ACTIONS",
+    "BRIDGE_HEARTBEAT_PERIOD_S",
+    "BRIDGE_TIMEOUT_S",
+    "CONTROLLER_HEARTBEAT_PERIOD_S",
     "GRASPS",
+    "HEARTBEAT_TIMEOUT_PERIODS",
+    "HEARTBEAT_TIMEOUT_S",
     "MODES",
+    "STATUS_PERIOD_S",
     "BridgeStats",
     "CanBridge",
     "CanHandClient",
+    "cycle_time_s",
     "decode_frame",
     "encode_frame",
     "load_database",
+    "signal_ranges",
+    "value_table",
 ]
 
-#: Enumerations of the DBC's MODE, GRASP and ACTION signals (``mia_can.dbc`` VAL_ tables).
-MODES: tuple[str, ...] = ("stop", "cancel", "reset")
-GRASPS: tuple[str, ...] = ("cylindrical", "lateral", "pinch", "spherical", "tridigital")
-ACTIONS: tuple[str, ...] = ("open", "close", "partial")
+logger = logging.getLogger(__name__)
+
 _SATURATE = 65535
+#: Missed heartbeats after which either side counts the other as lost (``mia_can.dbc`` comment).
+HEARTBEAT_TIMEOUT_PERIODS = 3
 
 
 @lru_cache(maxsize=1)
 def load_database() -> Any:
-    """Return the cantools database of ``mia_can.dbc`` (loaded once)."""
+    """Return the cantools database of ``mia_can.dbc`` (loaded once, strictly)."""
     import cantools
 
     text = resources.files("prosthesis_grasp.hardware").joinpath("mia_can.dbc").read_text()
-    return cantools.database.load_string(text, database_format="dbc")
+    return cantools.database.load_string(text, database_format="dbc", strict=True)
+
+
+def value_table(message: str, signal: str) -> tuple[str, ...]:
+    """The names of a signal's VAL_ table in ``mia_can.dbc``, lower case, in value order (the
+    raw value of a name is its index).
+
+    Raises:
+        ProtocolError: the table is missing or its values are not 0, 1, 2, ...
+    """
+    choices = load_database().get_message_by_name(message).get_signal_by_name(signal).choices
+    if not choices or sorted(int(k) for k in choices) != list(range(len(choices))):
+        raise ProtocolError(
+            f"{message}.{signal} needs a VAL_ table numbered 0, 1, 2, ... in mia_can.dbc; "
+            f"got {dict(choices or {})}"
+        )
+    return tuple(str(choices[k]).lower() for k in sorted(choices))
+
+
+def cycle_time_s(message: str) -> float:
+    """A message's period from its ``GenMsgCycleTime`` attribute in ``mia_can.dbc``, s.
+
+    Raises:
+        ProtocolError: the message has no cycle time (it is sent on events).
+    """
+    cycle = load_database().get_message_by_name(message).cycle_time
+    if not cycle:
+        raise ProtocolError(f"{message} has no GenMsgCycleTime in mia_can.dbc (sent on events)")
+    return float(cycle) / 1000.0
+
+
+def signal_ranges(message: str, signals: tuple[str, ...]) -> tuple[NDArray[np.float64], ...]:
+    """``(minimum, maximum)`` arrays of the named signals of a message, physical units."""
+    msg = load_database().get_message_by_name(message)
+    sig = [msg.get_signal_by_name(name) for name in signals]
+    return np.array([s.minimum for s in sig], float), np.array([s.maximum for s in sig], float)
+
+
+#: Enumerations of the DBC's MODE, GRASP and ACTION signals (``mia_can.dbc`` VAL_ tables).
+MODES: tuple[str, ...] = value_table("MIA_MODE", "MODE")
+GRASPS: tuple[str, ...] = value_table("MIA_CMD_GRASP", "GRASP")
+ACTIONS: tuple[str, ...] = value_table("MIA_CMD_GRASP", "ACTION")
+#: The bridge's status frame period, s (``GenMsgCycleTime`` of the status frames).
+STATUS_PERIOD_S = cycle_time_s("MIA_STATUS_POSITION")
+#: The bridge's heartbeat period, s.
+BRIDGE_HEARTBEAT_PERIOD_S = cycle_time_s("BRIDGE_HEARTBEAT")
+#: The controller's heartbeat period, s.
+CONTROLLER_HEARTBEAT_PERIOD_S = cycle_time_s("CONTROLLER_HEARTBEAT")
+#: The bridge's controller-heartbeat timeout, s (three missed heartbeats).
+HEARTBEAT_TIMEOUT_S = HEARTBEAT_TIMEOUT_PERIODS * CONTROLLER_HEARTBEAT_PERIOD_S
+#: The client counts the bridge as lost after this long without its heartbeat, s.
+BRIDGE_TIMEOUT_S = HEARTBEAT_TIMEOUT_PERIODS * BRIDGE_HEARTBEAT_PERIOD_S
+_MOTORS = ("THUMB", "MRL", "INDEX")
+
+
+def _bus_name(bus: Any) -> str:
+    return str(getattr(bus, "channel_info", None) or type(bus).__name__)
 
 
 def encode_frame(name: str, signals: dict[str, float]) -> tuple[int, bytes]:
@@ -123,6 +199,7 @@ class BridgeStats:
     malformed: int = 0
     sent: int = 0
     refused: int = 0
+    bus_errors: int = 0
     last_error: str = ""
     malformed_by_reason: dict[str, int] = field(default_factory=dict)
 
@@ -141,9 +218,10 @@ class CanBridge(BackgroundService):
     Args:
         bus: a python-can bus.
         hand: the hand endpoint (e.g. a :class:`~prosthesis_grasp.hardware.driver.MiaSerialDriver`).
-        safety: limits; heartbeat supervision is on by default (300 ms).
-        status_period_s: time between status frame sets, s (20 ms: 50 Hz).
-        heartbeat_period_s: time between bridge heartbeats, s.
+        safety: limits and the safe state; heartbeat supervision is on by default
+            (:data:`HEARTBEAT_TIMEOUT_S`, 300 ms).
+        status_period_s: time between status frame sets, s (the DBC's status cycle time, 20 ms).
+        heartbeat_period_s: time between bridge heartbeats, s (the DBC's, 100 ms).
         clock: monotonic time source, s.
     """
 
@@ -153,12 +231,14 @@ class CanBridge(BackgroundService):
         hand: HandInterface,
         *,
         safety: SafetyConfig | None = None,
-        status_period_s: float = 0.02,
-        heartbeat_period_s: float = 0.1,
+        status_period_s: float = STATUS_PERIOD_S,
+        heartbeat_period_s: float = BRIDGE_HEARTBEAT_PERIOD_S,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.bus = bus
-        self.safe = SafeHand(hand, safety or SafetyConfig(heartbeat_timeout_s=0.3), clock=clock)
+        self.safe = SafeHand(
+            hand, safety or SafetyConfig(heartbeat_timeout_s=HEARTBEAT_TIMEOUT_S), clock=clock
+        )
         self._status_period = check_positive("status_period_s", status_period_s, unit="s")
         self._heartbeat_period = check_positive("heartbeat_period_s", heartbeat_period_s, unit="s")
         self._clock = clock
@@ -167,13 +247,50 @@ class CanBridge(BackgroundService):
         self._counter = 0
         self.stats = BridgeStats()
         for stream in STREAM_CODES:
-            hand.set_stream(stream, True)
+            self.safe.set_stream(stream, True)
+
+    @property
+    def faults(self) -> Fault:
+        """The safety layer's fault and latch bits now set."""
+        return self.safe.faults
+
+    @property
+    def fault_reason(self) -> str:
+        """Why the first latched fault since the last reset tripped ("" if none)."""
+        return self.safe.fault_reason
+
+    def _bus_failed(self, operation: str, exc: Exception) -> None:
+        self.stats.bus_errors += 1
+        self.stats.last_error = f"CAN {operation} failed: {exc}"
+        if self.safe.faults & Fault.BUS_ERROR:
+            logger.debug("CAN %s failed again on %s: %s", operation, _bus_name(self.bus), exc)
+            return
+        self.safe.trip(
+            Fault.BUS_ERROR,
+            f"CAN {operation} failed on {_bus_name(self.bus)}: {type(exc).__name__}: {exc}",
+        )
+
+    def _recv(self, timeout: float) -> Any:
+        import can
+
+        try:
+            return self.bus.recv(timeout=timeout)
+        except (can.CanError, OSError) as exc:
+            self._bus_failed("receive", exc)
+            if timeout > 0.0:  # a bus that keeps failing must not spin the thread
+                time.sleep(timeout)
+            return None
 
     def _send(self, name: str, signals: dict[str, float]) -> None:
         import can
 
         arbitration_id, data = encode_frame(name, signals)
-        self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
+        message = can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False)
+        try:
+            self.bus.send(message)
+        except (can.CanError, OSError) as exc:
+            self._bus_failed(f"send of {name}", exc)
+            return
         self.stats.sent += 1
 
     def _receive_all(
@@ -181,7 +298,7 @@ class CanBridge(BackgroundService):
     ) -> list[tuple[str, dict[str, float]]]:
         frames = []
         for k in range(limit):
-            message = first if k == 0 and first is not None else self.bus.recv(timeout=0.0)
+            message = first if k == 0 and first is not None else self._recv(0.0)
             if message is None:
                 break
             self.stats.received += 1
@@ -216,7 +333,7 @@ class CanBridge(BackgroundService):
             due = min(self._next_status, self._next_heartbeat) - self._clock()
             wait = min(block_s, due)
             if wait > 0.0:
-                first = self.bus.recv(timeout=wait)
+                first = self._recv(wait)
         now = self._clock() if now is None else now
         frames = self._receive_all(first=first)
         # Stop, cancel and reset first: they win over motion commands of the same cycle.
@@ -272,33 +389,18 @@ class CanBridge(BackgroundService):
         state = self.safe.state()
         self._counter = (self._counter + 1) % 256
         if np.all(np.isfinite(state.positions)):
-            q = np.clip(state.positions_rad, -1.5, 1.5)
-            self._send(
-                "MIA_STATUS_POSITION",
-                {"THUMB_POS": q[0], "MRL_POS": q[1], "INDEX_POS": q[2], "COUNTER": self._counter},
-            )
+            position = dict(self._clipped("MIA_STATUS_POSITION", "POS", state.positions_rad))
+            self._send("MIA_STATUS_POSITION", {**position, "COUNTER": self._counter})
             if np.all(np.isfinite(state.speeds)):
-                w = np.clip(speed_units_to_rad_s(state.speeds, state.positions), -6.0, 6.0)
-                speed = {"THUMB_VEL": w[0], "MRL_VEL": w[1], "INDEX_VEL": w[2]}
-                self._send("MIA_STATUS_SPEED", speed)
+                w = speed_units_to_rad_s(state.speeds, state.positions)
+                self._send("MIA_STATUS_SPEED", self._clipped("MIA_STATUS_SPEED", "VEL", w))
         if np.all(np.isfinite(state.currents)):
-            c = np.clip(np.abs(state.currents), 0, 1024)
-            current = {"THUMB_CUR": c[0], "MRL_CUR": c[1], "INDEX_CUR": c[2]}
-            self._send("MIA_STATUS_CURRENT", current)
+            c = np.abs(state.currents)
+            self._send("MIA_STATUS_CURRENT", self._clipped("MIA_STATUS_CURRENT", "CUR", c))
         if np.all(np.isfinite(state.strain)):
-            s = np.clip(state.strain, -9999, 9999)
-            self._send(
-                "MIA_STATUS_FORCE_NORMAL",
-                {"THUMB_NORMAL": s[0, 0], "MRL_NORMAL": s[1, 0], "INDEX_NORMAL": s[2, 0]},
-            )
-            self._send(
-                "MIA_STATUS_FORCE_TANGENTIAL",
-                {
-                    "THUMB_TANGENTIAL": s[0, 1],
-                    "MRL_TANGENTIAL": s[1, 1],
-                    "INDEX_TANGENTIAL": s[2, 1],
-                },
-            )
+            for col, key in ((0, "NORMAL"), (1, "TANGENTIAL")):
+                name = f"MIA_STATUS_FORCE_{key}"
+                self._send(name, self._clipped(name, key, state.strain[:, col]))
         self._send(
             "MIA_STATUS_FAULT",
             {
@@ -306,9 +408,16 @@ class CanBridge(BackgroundService):
                 "MALFORMED": min(self.stats.malformed, _SATURATE),
                 "CLAMPED": min(self.safe.stats.clamped, _SATURATE),
                 "REJECTED": min(self.safe.stats.rejected, _SATURATE),
-                "COUNTER": self._counter,
             },
         )
+
+    @staticmethod
+    def _clipped(message: str, key: str, values: NDArray[np.float64]) -> dict[str, float]:
+        """The three motors' signals of a status frame, clipped to their DBC ranges."""
+        names = tuple(f"{motor}_{key}" for motor in _MOTORS)
+        low, high = signal_ranges(message, names)
+        clipped = np.clip(np.asarray(values, float), low, high)
+        return {name: float(v) for name, v in zip(names, clipped, strict=True)}
 
     def start(self, period_s: float = 0.002, *, event_driven: bool = True) -> CanBridge:
         """Service the bridge in a background thread; return self.
@@ -334,18 +443,26 @@ class CanHandClient:
     bridge's status frames.
 
     Args:
-        bus: a python-can bus on the same network as the bridge.
-        heartbeat_period_s: time between heartbeats sent by :meth:`service`, s.
-        bridge_timeout_s: the bridge counts as lost after this long without its heartbeat, s.
+        bus: a python-can bus on the same network as the bridge (or an endpoint of a shared
+            handle, :mod:`prosthesis_grasp.hardware.bus`).
+        heartbeat_period_s: time between heartbeats sent by :meth:`service`, s (the DBC's
+            cycle time of CONTROLLER_HEARTBEAT, 100 ms).
+        bridge_timeout_s: the bridge counts as lost after this long without its heartbeat, s
+            (three of the DBC's bridge heartbeat periods, 300 ms).
         clock: monotonic time source, s.
+
+    A bus send or receive that raises (``can.CanError``, ``OSError``) is counted in
+    ``stats.bus_errors``; the first one since the client was built is logged and kept in
+    :attr:`fault_reason` (the controller's commands stop reaching the bridge, whose watchdog and
+    heartbeat supervision then put the hand in its safe state).
     """
 
     def __init__(
         self,
         bus: Any,
         *,
-        heartbeat_period_s: float = 0.1,
-        bridge_timeout_s: float = 0.3,
+        heartbeat_period_s: float = CONTROLLER_HEARTBEAT_PERIOD_S,
+        bridge_timeout_s: float = BRIDGE_TIMEOUT_S,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.bus = bus
@@ -361,25 +478,41 @@ class CanHandClient:
         self.bridge_counters: dict[str, int] = {}
         self.hand_connected = False
         self.stats = BridgeStats()
+        #: Why the client's first bus operation failed ("" while none has).
+        self.fault_reason = ""
+
+    def _bus_failed(self, operation: str, exc: Exception) -> None:
+        self.stats.bus_errors += 1
+        self.stats.last_error = f"CAN {operation} failed: {exc}"
+        if not self.fault_reason:
+            self.fault_reason = (
+                f"CAN {operation} failed on {_bus_name(self.bus)}: {type(exc).__name__}: {exc}"
+            )
+            logger.error("controller: %s", self.fault_reason)
 
     def _send(self, name: str, signals: dict[str, float]) -> None:
         import can
 
         arbitration_id, data = encode_frame(name, signals)
-        self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
+        message = can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False)
+        try:
+            self.bus.send(message)
+        except (can.CanError, OSError) as exc:
+            self._bus_failed(f"send of {name}", exc)
+            return
         self.stats.sent += 1
 
     def set_positions_rad(self, rad: ArrayLike) -> None:
         """Send joint angle targets, rad (thumb, mrl, index), clipped to the frame's ranges."""
         q = as_array("joint angle targets", rad, (3,))
-        q = np.clip(q, [0.0, 0.0, -1.4], [1.135, 1.397, 1.4])
-        self._send("MIA_CMD_POSITION", {"THUMB_POS": q[0], "MRL_POS": q[1], "INDEX_POS": q[2]})
+        name = "MIA_CMD_POSITION"
+        self._send(name, CanBridge._clipped(name, "POS", q))
 
     def set_velocities_rad_s(self, omega: ArrayLike) -> None:
         """Send joint speed targets, rad/s, clipped to the frame's ranges."""
-        limit = np.array([2.3, 4.6, 5.7])  # the frame's ranges, rad/s
-        w = np.clip(as_array("joint speed targets", omega, (3,)), -limit, limit)
-        self._send("MIA_CMD_VELOCITY", {"THUMB_VEL": w[0], "MRL_VEL": w[1], "INDEX_VEL": w[2]})
+        w = as_array("joint speed targets", omega, (3,))
+        name = "MIA_CMD_VELOCITY"
+        self._send(name, CanBridge._clipped(name, "VEL", w))
 
     def grasp(self, grasp: str, action: str = "close", percent: int = 100) -> None:
         """Send a preset grasp command."""
@@ -413,8 +546,14 @@ class CanHandClient:
         if now >= self._next_heartbeat:
             self._next_heartbeat = now + self._heartbeat_period
             self.heartbeat()
+        import can
+
         for _ in range(256):
-            message = self.bus.recv(timeout=0.0)
+            try:
+                message = self.bus.recv(timeout=0.0)
+            except (can.CanError, OSError) as exc:
+                self._bus_failed("receive", exc)
+                break
             if message is None:
                 break
             self.stats.received += 1

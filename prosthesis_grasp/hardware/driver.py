@@ -4,10 +4,18 @@ Every 500 ms the driver sends ``@?AreYouPlugged?`` and re-sends the switches of 
 has turned on (Prensilia's driver does the same so that streams survive a hand restart,
 ``mia_hand_driver/src/cpp_driver.cpp`` checkConnection). The hand counts as connected while a
 ``<?`` answer came within ``connection_timeout_s``.
+
+A link failure (the port unplugged: a write or read raises ``OSError``, which pyserial's
+``SerialException`` is) is latched in :attr:`MiaSerialDriver.link_error` and logged once; the
+hand then counts as disconnected, :meth:`~MiaSerialDriver.service` keeps running without
+touching the port, and every later command raises :class:`HardwareError` saying that it was not
+sent. A safety layer in front (:class:`~prosthesis_grasp.hardware.safety.SafeHand`) turns it
+into its ``SERIAL_ERROR`` latch.
 """
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from collections.abc import Callable
@@ -16,7 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from prosthesis_grasp._checks import check_positive
-from prosthesis_grasp.errors import ConfigError, ProtocolError
+from prosthesis_grasp.errors import ConfigError, HardwareError, ProtocolError
 from prosthesis_grasp.hardware.interface import (
     BackgroundService,
     HandInterface,
@@ -45,6 +53,8 @@ from prosthesis_grasp.hardware.serial_protocol import (
 from prosthesis_grasp.hardware.transport import Transport
 
 __all__ = ["DriverConfig", "DriverStats", "MiaSerialDriver"]
+
+logger = logging.getLogger(__name__)
 
 #: Keep-alive period, s (docs/MIA_HAND.md; cpp_driver.cpp checkConnection sleeps 500 ms).
 KEEPALIVE_PERIOD_S = 0.5
@@ -76,13 +86,14 @@ class DriverConfig:
 @dataclass
 class DriverStats:
     """Counters of what the driver saw: lines parsed, malformed lines (with the last error),
-    overlong lines dropped, commands and keep-alives sent."""
+    overlong lines dropped, commands and keep-alives sent, commands not sent (link down)."""
 
     replies: int = 0
     malformed: int = 0
     overflows: int = 0
     commands_sent: int = 0
     keepalives_sent: int = 0
+    unsent: int = 0
     last_error: str = ""
 
 
@@ -111,13 +122,48 @@ class MiaSerialDriver(BackgroundService, HandInterface):
         self._streams: dict[str, bool] = {}
         self._last_keepalive = -np.inf
         self._last_plugged = -np.inf
+        self._link_error: str | None = None
+        self.port = str(getattr(transport, "port", type(transport).__name__))
         self.stats = DriverStats()
+
+    @property
+    def link_error(self) -> str | None:
+        """Why the serial link failed (the first failure, latched), or ``None`` while it works."""
+        return self._link_error
+
+    def _link_failed(self, exc: OSError) -> None:
+        if self._link_error is None:
+            self._link_error = str(exc)
+            logger.error(
+                "serial link to the hand on %s failed: %s; nothing more is sent or read (check "
+                "the cable and the hand's power, then open the port again)",
+                self.port,
+                exc,
+            )
+        with self._lock:
+            self._state = replace(self._state, connected=False)
 
     # ------------------------------------------------------------------ commands
 
     def send(self, command: Command) -> None:
-        """Encode and send one command."""
-        self._transport.write(encode_command(command))
+        """Encode and send one command.
+
+        Raises:
+            HardwareError: the link failed now or before (the command was not sent).
+        """
+        data = encode_command(command)
+        if self._link_error is not None:
+            self.stats.unsent += 1
+            raise HardwareError(
+                f"serial link to the hand on {self.port} is down ({self._link_error}); "
+                f"{data.decode('ascii', 'replace').strip()!r} not sent"
+            )
+        try:
+            self._transport.write(data)
+        except OSError as exc:
+            self.stats.unsent += 1
+            self._link_failed(exc)
+            raise
         self.stats.commands_sent += 1
 
     def set_motor_position(self, motor: str, position: int) -> None:
@@ -157,9 +203,15 @@ class MiaSerialDriver(BackgroundService, HandInterface):
     def service(self, now: float | None = None) -> None:
         """Send the keep-alive when due, then read and parse every complete reply line."""
         now = self._clock() if now is None else now
-        if now - self._last_keepalive >= self.config.keepalive_period_s:
-            self.keep_alive(now)
-        data = self._transport.read_available()
+        if self._link_error is not None:
+            return
+        try:
+            if now - self._last_keepalive >= self.config.keepalive_period_s:
+                self.keep_alive(now)
+            data = self._transport.read_available()
+        except OSError as exc:
+            self._link_failed(exc)
+            return
         lines = self._framer.feed(data) if data else []
         self.stats.overflows = self._framer.overflows
         for line in lines:

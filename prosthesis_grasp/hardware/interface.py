@@ -98,6 +98,12 @@ class HandInterface(ABC):
     def close(self) -> None:
         """Release the endpoint."""
 
+    @property
+    def link_error(self) -> str | None:
+        """Why the endpoint's link to the hand failed (a serial port gone, a write or read that
+        raised), or ``None`` while it works. Endpoints without a link of their own never fail."""
+        return None
+
     # ---------------------------------------------------------------- derived helpers
 
     def set_positions(self, units: ArrayLike) -> None:

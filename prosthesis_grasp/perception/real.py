@@ -1,8 +1,9 @@
 """The same processing on real depth images, and a RealSense adaptor (optional extra).
 
 :func:`process_depth_image` takes a depth array and its intrinsics (any sensor) and runs range
-clipping, back-projection (Eqs. 5.5-5.6), optional RANSAC table removal, crop, downsampling and
-padding, as the simulated pipeline does. :class:`RealSenseCamera` reads depth frames and
+clipping, back-projection (Eqs. 5.5-5.6), the move into the output frame, the workspace crop,
+optional RANSAC table removal, downsampling and padding, as the simulated pipeline does (which
+removes the table by its known height instead). :class:`RealSenseCamera` reads depth frames and
 intrinsics from an Intel RealSense through ``pyrealsense2``, imported only when used (install the
 ``realsense`` extra: ``pip install 'prosthesis_grasp[realsense]'``).
 """
@@ -54,6 +55,7 @@ def process_depth_image(
     near: float = 0.0,
     far: float = np.inf,
     extrinsic: Pose | None = None,
+    rays: NDArray[np.float64] | None = None,
     remove_table: bool = False,
     plane_threshold: float = 0.01,
     workspace_radius: float | None = None,
@@ -63,6 +65,9 @@ def process_depth_image(
     padding: str = "repeat",
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Turn one real depth image into ``n_points`` points (the simulated pipeline's steps).
+
+    The workspace crop runs before the table removal: RANSAC then looks for the dominant plane
+    among the points near the hand, where it is the table, not a wall or floor farther away.
 
     Args:
         depth: depth image ``(height, width)`` in sensor units (e.g. RealSense ``uint16``); 0
@@ -75,6 +80,7 @@ def process_depth_image(
         far: largest depth kept (m).
         extrinsic: maps image-frame points into the output frame (a calibrated camera-to-hand
             pose); image frame if ``None``.
+        rays: ``intrinsics.rays()``, passed to avoid recomputing them every frame.
         remove_table: remove the dominant plane (open3d RANSAC).
         plane_threshold: RANSAC inlier distance (m).
         workspace_radius: keep points within this distance (m) of the output frame's origin.
@@ -91,16 +97,16 @@ def process_depth_image(
     """
     scale = check_positive("depth scale", depth_scale, unit="m per unit")
     z = np.asarray(depth, dtype=np.float64) * scale
-    points = depth_to_points(z, intrinsics, near=near, far=far)
+    points = depth_to_points(z, intrinsics, near=near, far=far, rays=rays)
     if extrinsic is not None:
         points = extrinsic.apply(points)
+    if workspace_radius is not None:
+        points = points[crop_sphere(points, np.zeros(3), workspace_radius)]
     if remove_table:
         keep, _ = remove_plane_ransac(
             points, distance_threshold=plane_threshold, seed=int(rng.integers(2**31 - 1))
         )
         points = points[keep]
-    if workspace_radius is not None:
-        points = points[crop_sphere(points, np.zeros(3), workspace_radius)]
     chosen = downsample(points, n_points, rng, method=method, voxel_size=voxel_size)
     return pad_points(chosen, n_points, rng, mode=padding)
 
@@ -159,14 +165,24 @@ class RealSenseCamera:
         Raises:
             HardwareError: not started, or no frame within ``timeout_ms``.
         """
+        raw = self.read_raw(timeout_ms)
+        assert self.intrinsics is not None and self.depth_scale is not None  # read_raw checked
+        return raw.astype(np.float64) * self.depth_scale, self.intrinsics
+
+    def read_raw(self, timeout_ms: int = 1000) -> NDArray[np.uint16]:
+        """Wait for the next frame; return its raw depth in sensor units (``depth_scale`` m
+        each, 0 for no data), a copy that outlives the device's frame buffer.
+
+        Raises:
+            HardwareError: not started, or no frame within ``timeout_ms``.
+        """
         if self._pipeline is None or self.intrinsics is None or self.depth_scale is None:
             raise HardwareError("RealSense camera is not streaming; call start() first")
         try:
             frames = self._pipeline.wait_for_frames(int(timeout_ms))
         except RuntimeError as exc:
             raise HardwareError(f"no RealSense frame within {timeout_ms} ms: {exc}") from exc
-        raw = np.asanyarray(frames.get_depth_frame().get_data())
-        return raw.astype(np.float64) * self.depth_scale, self.intrinsics
+        return np.array(frames.get_depth_frame().get_data(), dtype=np.uint16, copy=True)
 
     def stop(self) -> None:
         """Stop streaming (safe to call twice)."""

@@ -179,6 +179,8 @@ class SafeHand(HandInterface):
         self._was_connected = False
         #: Why the first latched fault since the last reset tripped ("" if none).
         self.fault_reason = ""
+        #: The first reason of each fault that tripped since this hand was built.
+        self.reasons: dict[Fault, str] = {}
         self._last_command: float | None = None
         self._last_heartbeat: float | None = None
         self._last_service: float | None = None
@@ -245,6 +247,7 @@ class SafeHand(HandInterface):
             setattr(self.stats, counter, getattr(self.stats, counter) + 1)
         if first:
             self.fault_reason = reason
+        self.reasons.setdefault(fault, reason)
         state = self.config.safe_state
         if self.hand.link_error is not None or fault == Fault.SERIAL_ERROR:
             logger.error(

@@ -165,6 +165,13 @@ def check_hand(
     result = HandCheck(port=driver.port, timeout_s=timeout_s)
     try:
         _probe(driver, result, timeout_s, clock, poll_s)
+    except HardwareError as exc:
+        if driver.link_error is None:
+            raise
+        raise HardwareError(
+            f"serial link to the hand on {driver.port} failed during the check: "
+            f"{driver.link_error}; {PORT_HINT}"
+        ) from exc
     finally:
         if owned:
             transport.close()
@@ -188,10 +195,7 @@ def _probe(
         now = clock()
         driver.service(now)
         if driver.link_error is not None:
-            raise HardwareError(
-                f"serial link to the hand on {driver.port} failed during the check: "
-                f"{driver.link_error}; {PORT_HINT}"
-            )
+            raise HardwareError(f"the link failed: {driver.link_error}")
         state = driver.state()
         if state.connected and not result.plugged:
             result.plugged = True

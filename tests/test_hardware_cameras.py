@@ -29,7 +29,12 @@ from prosthesis_grasp.hardware.cameras import (
     open_depth_camera,
     parse_camera_option,
 )
-from prosthesis_grasp.hardware.real_perception import RealPerception
+from prosthesis_grasp.hardware.real_perception import (
+    RealPerception,
+    decimate,
+    decimation_step,
+    perception_for_camera,
+)
 from prosthesis_grasp.perception import (
     NO_NOISE,
     Intrinsics,
@@ -39,7 +44,7 @@ from prosthesis_grasp.perception import (
     add_camera,
     camera_preset,
 )
-from prosthesis_grasp.perception.cloud import image_to_frame
+from prosthesis_grasp.perception.cloud import depth_to_points, image_to_frame
 from prosthesis_grasp.transforms import Pose, matrix_to_quat
 
 K = Intrinsics(8, 6, 7.0, 7.5, 3.5, 2.5)
@@ -498,6 +503,105 @@ def test_a_plane_in_front_of_the_camera_lands_where_the_simulation_sees_it() -> 
     r_mount = spec.mounts["wrist_camera"].pose.rotation
     corner_cam = r_mount.T @ (points[0] - spec.mounts["wrist_camera"].pose.pos)
     assert corner_cam[0] < -0.1 and corner_cam[1] > 0.1 and corner_cam[2] < -0.2
+
+
+def test_decimation_keeps_each_kept_pixels_point() -> None:
+    """A 640 x 480 frame decimated to the 64 x 48 render size: each kept pixel back-projects
+    to the point it had in the full frame."""
+    full_k = Intrinsics(640, 480, 380.0, 382.0, 318.7, 241.2)
+    rng = np.random.default_rng(0)
+    frame = DepthFrame(rng.uniform(0.2, 1.0, full_k.shape), full_k, 3.0)
+    camera = camera_preset("picoflexx")
+    step = decimation_step(full_k, camera.render_width, camera.render_height)
+    assert step == 10
+    small = decimate(frame, step)
+    assert small.intrinsics.shape == (48, 64) and small.timestamp == 3.0
+    full_points = depth_to_points(frame.depth, full_k).reshape(480, 640, 3)
+    np.testing.assert_allclose(
+        depth_to_points(small.depth, small.intrinsics).reshape(48, 64, 3),
+        full_points[4::10, 4::10],
+        atol=1e-12,
+    )
+    assert decimate(frame, 1) is frame
+    with pytest.raises(ConfigError, match=re.escape("decimation step must be an integer >= 1")):
+        decimate(frame, 0)
+    # RealPerception decimates a large frame to about the render size.
+    perception = RealPerception(
+        get_hand("mia_right"),
+        camera,
+        n_observed=5000,
+        n_imagined=0,
+        rng=np.random.default_rng(0),
+        remove_table=False,
+        workspace_radius=None,
+        padding="zeros",
+    )
+    _, filled = perception.observed_points(frame)
+    assert filled.sum() == 64 * 48
+
+
+def test_real_perception_settings_and_draws(tmp_path: Path) -> None:
+    spec = get_hand("mia_right")
+    camera = camera_preset("picoflexx")
+    k = camera.render_intrinsics
+    depth = np.full(k.shape, 0.4, dtype=np.float32)
+    depth[10:30, 20:40] = 0.3  # an object in front of a wall
+    frame = DepthFrame(depth, k, 0.0)
+    motors = np.array([0.3, 0.5, -0.2])
+
+    def make(**kw):
+        counts = {"n_observed": 128, "n_imagined": 32, **kw}
+        return RealPerception(spec, camera, rng=np.random.default_rng(7), **counts)
+
+    a, b = make(), make()
+    cloud = a.observe(frame, motors)
+    assert np.array_equal(cloud, b.observe(frame, motors))  # same seed, same cloud
+    # The wall is the dominant plane: RANSAC removes it and keeps the object at 0.3 m.
+    observed = cloud[:128][cloud[:128, 3] == 1.0, :3].astype(np.float64)
+    pose = a.image_to_hand()
+    depth_seen = pose.inverse().apply(observed)[:, 2]
+    assert depth_seen == pytest.approx(0.3, abs=1e-6)
+    # A calibrated extrinsic replaces the mount.
+    c = make(extrinsic=pose)
+    assert np.array_equal(c.observe(frame, motors), cloud)
+    with pytest.raises(
+        ConfigError, match=re.escape("measured motor angles must have shape (3,); got shape (2,)")
+    ):
+        a.observe(frame, [0.1, 0.2])
+    with pytest.raises(ConfigError, match=re.escape("measured motor angles must be finite")):
+        a.observe(frame, [0.1, np.nan, 0.2])
+    with pytest.raises(
+        ConfigError, match=re.escape("observed point count must be an integer >= 1")
+    ):
+        make(n_observed=0)
+    from dataclasses import replace
+
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(
+            "hand 'mia_right' has no 'wrist_camera' mount (mounts: none); give mount= or extrinsic="
+        ),
+    ):
+        RealPerception(
+            replace(spec, mounts={}),
+            camera,
+            n_observed=8,
+            n_imagined=0,
+            rng=np.random.default_rng(0),
+        )
+    # A camera on a finger moves with the finger's joint (forward kinematics every frame).
+    on_finger = make(mount=Mount("index_fle", Pose((0.0, 0.02, 0.0))))
+    on_finger.set_motor_angles([0.3, 0.5, 0.0])
+    straight = on_finger.image_to_hand()
+    on_finger.set_motor_angles([0.3, 0.5, 0.8])
+    assert np.linalg.norm(on_finger.image_to_hand().pos - straight.pos) > 0.005
+    # A replay's recorded mount is the one its perception uses.
+    directory = record(tmp_path / "rec", random_frames(1))
+    with ReplayCamera(directory) as replay:
+        perception = perception_for_camera(
+            replay, spec, n_observed=8, n_imagined=0, rng=np.random.default_rng(0)
+        )
+    assert perception.mount == replay.mount and perception.camera.name == "picoflexx"
 
 
 # ---------------------------------------------------------------------------------- the env

@@ -5,6 +5,11 @@ Output: ``(n_observed + n_imagined, 5)`` float32 in the hand frame (the palm bod
 docs/DESIGN.md "Frames"), columns ``x, y, z`` (m) then the one-hot label (``[1, 0]`` observed,
 ``[0, 1]`` imagined, ``[0, 0]`` an empty row; :mod:`prosthesis_grasp.perception.fusion`).
 
+- Decimation: a frame larger than the camera preset's render size (what the policy was
+  trained on: 64 x 48 px) keeps every ``step``-th pixel of every ``step``-th row, the largest
+  integer step that keeps at least that size, with the intrinsics of the kept grid (exact, no
+  resampling). The cloud's density then matches the simulation's, and the cost does not grow
+  with the sensor's resolution (a 640 x 480 RealSense stream gives 64 x 48 px).
 - Observed part: :func:`~prosthesis_grasp.perception.real.process_depth_image` on the frame:
   range clipping to the camera preset's ``[near, far]``, back-projection (Eqs. 5.5-5.6) in the
   image frame (``X`` right, ``Y`` down, ``Z`` forward), the move into the hand frame, a workspace
@@ -28,6 +33,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Sequence
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -48,7 +54,14 @@ from prosthesis_grasp.transforms import Pose, matrix_to_quat
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["DEFAULT_PLANE_THRESHOLD", "DEFAULT_WORKSPACE_RADIUS", "RealPerception"]
+__all__ = [
+    "DEFAULT_PLANE_THRESHOLD",
+    "DEFAULT_WORKSPACE_RADIUS",
+    "RealPerception",
+    "decimate",
+    "decimation_step",
+    "perception_for_camera",
+]
 
 #: Workspace crop radius (m) about the hand frame's origin: the env's (envs/observation.py).
 DEFAULT_WORKSPACE_RADIUS = 0.6
@@ -57,6 +70,35 @@ DEFAULT_WORKSPACE_RADIUS = 0.6
 DEFAULT_PLANE_THRESHOLD = 0.015
 #: Name of the camera in the hand-alone model.
 _CAMERA = "wrist_camera"
+
+
+def decimation_step(intrinsics: Intrinsics, width: int, height: int) -> int:
+    """The largest integer pixel step that keeps at least ``width`` x ``height`` px (>= 1)."""
+    return max(1, min(intrinsics.width // width, intrinsics.height // height))
+
+
+def decimate(frame: DepthFrame, step: int) -> DepthFrame:
+    """Keep every ``step``-th pixel of every ``step``-th row of ``frame``, starting at the pixel
+    nearest each block's centre, with the intrinsics of the kept grid.
+
+    A kept pixel ``(u, v)`` of the result is pixel ``(o + step u, o + step v)`` of the frame
+    (``o = (step - 1) // 2``), so ``fx' = fx / step`` and ``cx' = (cx - o) / step``: each kept
+    pixel back-projects to the same point as in the full frame.
+
+    Raises:
+        ConfigError: ``step`` < 1.
+    """
+    if isinstance(step, bool) or int(step) != step or step < 1:
+        raise ConfigError(f"decimation step must be an integer >= 1; got {step!r}")
+    step = int(step)
+    if step == 1:
+        return frame
+    k = frame.intrinsics
+    o = (step - 1) // 2
+    depth = frame.depth[o::step, o::step]
+    height, width = depth.shape
+    kept = Intrinsics(width, height, k.fx / step, k.fy / step, (k.cx - o) / step, (k.cy - o) / step)
+    return DepthFrame(depth, kept, frame.timestamp)
 
 
 class RealPerception:
@@ -68,6 +110,7 @@ class RealPerception:
         n_observed: observed rows of the cloud (the policy's observation contract).
         n_imagined: imagined rows (0: none).
         rng: source of every draw.
+        decimate: decimate frames larger than the camera's render size (module docstring).
         mount: the camera mount, if not the spec's ``wrist_camera`` (a recording's, say).
         extrinsic: a calibrated pose of the image frame in the hand frame; replaces the mount.
         remove_table: remove the dominant plane by RANSAC.
@@ -93,6 +136,7 @@ class RealPerception:
         n_observed: int,
         n_imagined: int,
         rng: np.random.Generator,
+        decimate: bool = True,
         mount: Mount | None = None,
         extrinsic: Pose | None = None,
         remove_table: bool = True,
@@ -116,7 +160,11 @@ class RealPerception:
         self.n_observed = _count("observed point count", n_observed, 1)
         self.n_imagined = _count("imagined point count", n_imagined, 0)
         self.rng = rng
+        self.decimate = bool(decimate)
         self.remove_table = bool(remove_table)
+        if self.remove_table:
+            # open3d (RANSAC) takes about 2 s to import: here, not in the first frame's budget.
+            import open3d  # noqa: F401
         self.plane_threshold = check_positive(
             "RANSAC distance threshold", plane_threshold, unit="m"
         )
@@ -172,6 +220,10 @@ class RealPerception:
         self.set_motor_angles(
             np.clip(np.zeros(len(hand.motors)), self._motor_low, self._motor_high)
         )
+        if extrinsic is None and mount is not None and mount.link == hand.links[0].name:
+            # A camera on the palm does not move in the palm frame: one extrinsic for every
+            # frame (the pose's quaternion costs about 1 ms to build).
+            self._fixed_extrinsic = self._camera_in_hand()
 
     @property
     def obs_shape(self) -> tuple[int, int]:
@@ -230,6 +282,10 @@ class RealPerception:
         calibrated extrinsic if one was given)."""
         if self._fixed_extrinsic is not None:
             return self._fixed_extrinsic
+        return self._camera_in_hand()
+
+    def _camera_in_hand(self) -> Pose:
+        """The image frame's pose in the hand frame from the model's forward kinematics."""
         d, cam = self.data, self._camera
         a, b = image_to_frame(
             d.cam_xpos[cam], d.cam_xmat[cam], d.xpos[self._palm], d.xmat[self._palm]
@@ -245,7 +301,8 @@ class RealPerception:
         return self._rays[1]
 
     def observed_points(self, frame: DepthFrame) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-        """The observed part of ``frame`` in the hand frame at the model's current joint angles.
+        """The observed part of ``frame`` (decimated first, if set) in the hand frame at the
+        model's current joint angles.
 
         Returns:
             ``(points, filled)``: ``(n_observed, 3)`` points (m) and the mask of rows holding a
@@ -254,6 +311,10 @@ class RealPerception:
         if not isinstance(frame, DepthFrame):
             raise ConfigError(f"frame must be a DepthFrame; got {type(frame)!r}")
         cam = self.camera
+        if self.decimate:
+            frame = decimate(
+                frame, decimation_step(frame.intrinsics, cam.render_width, cam.render_height)
+            )
         return process_depth_image(
             frame.depth,
             frame.intrinsics,
@@ -295,3 +356,34 @@ def _count(name: str, value: int, low: int) -> int:
     if isinstance(value, bool) or int(value) != value or value < low:
         raise ConfigError(f"{name} must be an integer >= {low}; got {value!r}")
     return int(value)
+
+
+def perception_for_camera(
+    camera: object,
+    hand: HandSpec,
+    *,
+    n_observed: int,
+    n_imagined: int,
+    rng: np.random.Generator,
+    **options: Any,
+) -> RealPerception:
+    """A :class:`RealPerception` for a camera source: its ``camera_name`` preset, and the mount
+    a recording carries (``ReplayCamera.mount``) instead of the hand spec's, if it has one.
+
+    Args:
+        camera: a :class:`~prosthesis_grasp.hardware.cameras.DepthCamera`.
+        hand: the hand.
+        n_observed: observed rows.
+        n_imagined: imagined rows.
+        rng: source of every draw.
+        options: further :class:`RealPerception` keywords.
+    """
+    name = getattr(camera, "camera_name", None)
+    if not isinstance(name, str):
+        raise ConfigError(f"camera source must have a camera_name (a preset); got {camera!r}")
+    mount = getattr(camera, "mount", None)
+    if mount is not None and "mount" not in options and "extrinsic" not in options:
+        options["mount"] = mount
+    return RealPerception(
+        hand, name, n_observed=n_observed, n_imagined=n_imagined, rng=rng, **options
+    )

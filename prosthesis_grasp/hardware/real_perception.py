@@ -27,6 +27,11 @@ docs/DESIGN.md "Frames"), columns ``x, y, z`` (m) then the one-hot label (``[1, 
   joint angles the couplings give for the measured motor angles.
 
 Every random draw (RANSAC seed, downsampling, padding) comes from the generator given.
+
+Where it differs from the env's pipeline: the table goes by RANSAC, not by its known height;
+no noise is added (the sensor has its own); and there is no memory of earlier frames (the env
+keeps them in the world frame, which the real hand does not know its pose in). One instance
+serves one thread (it owns the hand model's state).
 """
 
 from __future__ import annotations

@@ -16,6 +16,7 @@ __all__ = [
     "HardwareError",
     "MeshError",
     "ModelError",
+    "ObservationMismatchError",
     "ProsthesisGraspError",
     "ProtocolError",
     "SafetyError",
@@ -29,6 +30,25 @@ class ProsthesisGraspError(Exception):
 
 class ConfigError(ProsthesisGraspError, ValueError):
     """An argument or configuration value is out of range, of the wrong shape, or not finite."""
+
+
+class ObservationMismatchError(ConfigError):
+    """An observation breaks the policy's observation contract (a key missing or extra, a shape
+    or dtype other than the contract's, label columns that are not its one-hot layout).
+
+    Attributes:
+        key: the observation key at fault (``None`` when the observation is not a dict).
+        expected: what the contract takes there.
+        got: what came.
+    """
+
+    def __init__(
+        self, message: str, *, key: str | None = None, expected: object = None, got: object = None
+    ) -> None:
+        super().__init__(message)
+        self.key = key
+        self.expected = expected
+        self.got = got
 
 
 class UnknownNameError(ProsthesisGraspError, KeyError):

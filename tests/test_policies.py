@@ -17,7 +17,7 @@ import yaml
 
 import prosthesis_grasp
 from prosthesis_grasp.cli import main as cli_main
-from prosthesis_grasp.errors import ConfigError, ModelError
+from prosthesis_grasp.errors import ConfigError, ModelError, ObservationMismatchError
 from prosthesis_grasp.policies.baselines import BASELINES, make_baseline
 from prosthesis_grasp.policies.loading import (
     CONFIG_FILE,
@@ -31,6 +31,8 @@ from prosthesis_grasp.policies.loading import (
 MAKE_ENV_HINT = (
     "build the env with policy.make_env(), which uses the env settings saved with the policy"
 )
+#: What every refused observation's message ends with.
+MISMATCH_HINT = "the env differs from the one the policy was trained on; " + MAKE_ENV_HINT
 
 
 @pytest.fixture(scope="module")
@@ -160,11 +162,10 @@ def test_observation_of_another_env_names_both_shapes(shipped: LoadedPolicy) -> 
     obs, _ = env.reset(seed=0)
     env.close()
     with pytest.raises(
-        ConfigError,
+        ObservationMismatchError,
         match=re.escape(
             "observation 'points' has shape (608, 5); policy 'shipped' takes (320, 5) (or a "
-            "batch (n, 320, 5)): the env differs from the one the policy was trained on; "
-            + MAKE_ENV_HINT
+            "batch (n, 320, 5)); " + MISMATCH_HINT
         ),
     ):
         shipped.predict(obs)
@@ -175,15 +176,15 @@ def test_observation_missing_keys_or_not_a_dict(
 ) -> None:
     obs, _ = shipped_env.reset(seed=0)
     with pytest.raises(
-        ConfigError,
+        ObservationMismatchError,
         match=re.escape(
-            "observation lacks 'task'; policy 'shipped' takes 'points' (320, 5), 'proprio' (6,), "
-            "'task' (7,); " + MAKE_ENV_HINT
+            "observation lacks 'task'; policy 'shipped' takes 'points' (320, 5) float32, "
+            "'proprio' (6,) float32, 'task' (7,) float32; " + MISMATCH_HINT
         ),
     ):
         shipped.predict({"points": obs["points"], "proprio": obs["proprio"]})
     with pytest.raises(
-        ConfigError,
+        ObservationMismatchError,
         match=re.escape(
             "policy 'shipped' takes a dict observation with keys points, proprio, task; got ndarray"
         ),

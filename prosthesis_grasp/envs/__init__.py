@@ -3,7 +3,8 @@
 ``MiaGraspEnv`` (``mia_grasp.py``) composes its parts: the simulated user's approach
 (``approach.py``, the ``approach=`` argument), the EMG trigger gate (``gate.py``), the contacts
 (``contacts.py``), rewards and the outcome (``rewards.py``, ``outcome.py``), the observation
-(``observation.py``) and the scene (``scene.py``).
+(``observation.py``, its one definition in ``contract.py``: ``env.contract``) and the scene
+(``scene.py``).
 
 ``prosthesis_grasp.make_env("mia_grasp", **kwargs)`` is a thin alias of
 ``gymnasium.make("prosthesis_grasp/MiaGrasp-v1", **kwargs)``.
@@ -24,11 +25,13 @@ from prosthesis_grasp.envs.approach import (
     ApproachPlan,
     make_approach,
 )
+from prosthesis_grasp.envs.contract import CONTRACT_FILE, ObservationContract
 from prosthesis_grasp.envs.mia_grasp import DomainRandomization, MiaGraspEnv
 from prosthesis_grasp.envs.rewards import OUTCOMES, Outcome, RewardConfig, SuccessConfig
 
 __all__ = [
     "APPROACHES",
+    "CONTRACT_FILE",
     "ENV_IDS",
     "MAX_EPISODE_STEPS",
     "OUTCOMES",
@@ -37,6 +40,7 @@ __all__ = [
     "ApproachPlan",
     "DomainRandomization",
     "MiaGraspEnv",
+    "ObservationContract",
     "Outcome",
     "RewardConfig",
     "SuccessConfig",

@@ -36,6 +36,7 @@ from prosthesis_grasp.envs.approach import (
     make_approach,
 )
 from prosthesis_grasp.envs.contacts import ContactReader, Contacts
+from prosthesis_grasp.envs.contract import ObservationContract
 from prosthesis_grasp.envs.gate import TriggerGate
 from prosthesis_grasp.envs.observation import (
     ObservationBuilder,
@@ -361,6 +362,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
             obs_noise,
             self._camera if obs_images else None,
             render_size,
+            contract=ObservationContract.for_env(
+                self.spec_hand, n_points, n_imagined, control_hz, wrist_correction=wrist_correction
+            ),
         )
         self.observation_space = self.observations.space
         n_motors = len(self.spec_hand.motors)
@@ -465,6 +469,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if self._pipeline is None:
             raise ConfigError("the environment has no episode yet; call reset() first")
         return self._pipeline
+
+    @property
+    def contract(self) -> ObservationContract:
+        """The policy's observation contract: keys, shapes, point counts, normalisation, trigger
+        states, control rate and action (:mod:`~prosthesis_grasp.envs.contract`)."""
+        return self.observations.contract
 
     @property
     def trigger(self) -> EmgTrigger | None:

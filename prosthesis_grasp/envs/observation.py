@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from prosthesis_grasp.emg import TriggerState
 from prosthesis_grasp.envs.contacts import Contacts
+from prosthesis_grasp.envs.contract import ObservationContract
 from prosthesis_grasp.envs.scene import TABLE_HEIGHT, CompiledScene
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.hands import MotorModel
@@ -137,6 +138,10 @@ class ObservationBuilder:
     """The observation space and each step's observation (``docs/DESIGN.md``, MiaGraspEnv's
     Observation Space).
 
+    The space of ``points``, ``proprio`` and ``task`` and their formulas are the
+    :class:`~prosthesis_grasp.envs.contract.ObservationContract`'s (``contract``); the builder
+    reads the simulation into them and adds the noise, the images and the parts.
+
     Arguments:
         motors: the hand's motors (their set-points sign the index motor's position).
         n_points: observed points of the cloud.
@@ -146,9 +151,12 @@ class ObservationBuilder:
         images: scene camera for the ``depth`` and ``rgb`` keys; ``None`` for none.
         render_size: the depth image's (width, height) px.
         parts: further keys.
+        contract: the observation contract (default: the hand's, with these point counts, at
+            20 Hz).
 
     Raises:
-        ConfigError: a part's key that the observation already has.
+        ConfigError: a part's key that the observation already has, or a contract of other
+            point counts or motors.
     """
 
     def __init__(
@@ -160,23 +168,32 @@ class ObservationBuilder:
         images: SceneCamera | None,
         render_size: tuple[int, int],
         parts: Sequence[ObservationPart] = (),
+        *,
+        contract: ObservationContract | None = None,
     ) -> None:
         self.motors = motors
         self.obs_noise = obs_noise
         self.images = images
         self.parts = tuple(parts)
         spec = motors.spec
-        n_motors = len(spec.motors)
-        low = np.array([m.range[0] for m in spec.motors])
-        high = np.array([m.range[1] for m in spec.motors])
-        speed = np.array([m.max_speed for m in spec.motors])
-        # The motor ranges as Python floats for proprio().
-        self._ranges = (low.tolist(), (high - low).tolist(), speed.tolist(), (low < 0.0).tolist())
-        keys: dict[str, spaces.Space[Any]] = {
-            "points": spaces.Box(-np.inf, np.inf, (n_points + n_imagined, 5), dtype=np.float32),
-            "proprio": spaces.Box(-1.0, 1.0, (2 * n_motors,), dtype=np.float32),
-            "task": spaces.Box(-np.inf, np.inf, (2 + len(TRIGGER_STATES),), dtype=np.float32),
-        }
+        if contract is None:
+            contract = ObservationContract.for_env(spec, n_points, n_imagined, 20.0)
+        elif (contract.n_observed, contract.n_imagined, contract.motor_names) != (
+            n_points,
+            n_imagined,
+            spec.motor_names,
+        ):
+            raise ConfigError(
+                f"the observation contract ({contract.n_observed} observed + "
+                f"{contract.n_imagined} imagined points, motors {', '.join(contract.motor_names)})"
+                f" is not the builder's ({n_points} + {n_imagined}, motors "
+                f"{', '.join(spec.motor_names)})"
+            )
+        #: The observation's one definition: the space of its keys and their formulas.
+        self.contract = contract
+        # Which motors are signed (the index motor), for proprio().
+        self._signed = [low < 0.0 for low, _ in contract.motor_ranges]
+        keys: dict[str, spaces.Space[Any]] = dict(contract.space().spaces)
         if images is not None:
             w, h = render_size
             keys["depth"] = spaces.Box(0.0, np.inf, (h, w), dtype=np.float32)
@@ -195,14 +212,7 @@ class ObservationBuilder:
         scene, data, pipeline = frame.scene, frame.data, frame.pipeline
         points = pipeline.observe(scene.model, data)
         proprio = np.array(self.proprio(scene, data))
-        time, t_goal = frame.time, frame.t_goal
-        phase = min(time / t_goal, 1.0) if t_goal > 0 else 1.0
-        # Built in float32 directly: a Python float assigned to a float32 array rounds as
-        # astype does.
-        task = np.zeros(2 + len(TRIGGER_STATES), dtype=np.float32)
-        task[0] = phase
-        task[1] = max(t_goal - time, 0.0)
-        task[2 + int(frame.trigger_state)] = 1.0
+        task = self.contract.task(frame.time, frame.t_goal, frame.trigger_state)
         if self.obs_noise > 0.0:
             rng = frame.rng
             points = points.copy()
@@ -223,26 +233,20 @@ class ObservationBuilder:
         return obs
 
     def proprio(self, scene: CompiledScene, data: mujoco.MjData) -> list[float]:
-        """Motor positions normalised to [-1, 1] over each range, then velocities as fractions
-        of max speed, clipped to [-1, 1] (float64 values, in a list).
-
-        Per motor on Python floats: the same IEEE operations in the same order as the array
-        expressions they replace (``2 (q - low) / (high - low) - 1``, ``qdot / speed``, then
-        np.clip's rule), without some twenty numpy calls on 3-element arrays: 15 us per step of
-        the observation's own time against 37 us for the array expressions (bench/env.py).
-        """
-        low, span, speed, signed = self._ranges
+        """The contract's proprioception (float64 values in a list,
+        :meth:`~prosthesis_grasp.envs.contract.ObservationContract.proprio_values`) of the
+        motors in ``data``: each motor's primary joint position, signed as its motor, and
+        velocity."""
         joint_q = data.qpos[scene.motor_joint_qpos].tolist()
         joint_v = data.qvel[scene.motor_joint_dof].tolist()
         motor_q = self.motors.positions.tolist()
-        values = []
+        signed = self._signed
+        positions = []
         for i, q in enumerate(joint_q):
             if signed[i]:
                 # The index motor's sign is not in its joint (the finger flexes by |q|): take it
                 # from the motor set-point, as the real hand's encoder reports the signed motor
                 # position.
                 q = (-1.0 if motor_q[i] < 0.0 else 1.0) * abs(q)
-            values.append(2.0 * (q - low[i]) / span[i] - 1.0)
-        values.extend(v / s for v, s in zip(joint_v, speed, strict=True))
-        # np.clip(x, -1, 1) of one value: NaN and -0.0 pass through.
-        return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in values]
+            positions.append(q)
+        return self.contract.proprio_values(positions, joint_v)

@@ -1,7 +1,15 @@
-"""Loading trained PPO policies (run directories, checkpoints, the shipped policy) for inference."""
+"""Loading trained PPO policies (run directories, checkpoints, the shipped policy) for inference.
+
+A policy carries its observation contract
+(:class:`~prosthesis_grasp.envs.contract.ObservationContract`): the ``contract.json`` beside its
+``model.zip`` (written by ``prosthesis-grasp train``), else the contract derived from the env
+settings of its ``config.yaml`` and the env's defaults. :meth:`LoadedPolicy.predict` refuses an
+observation that breaks it.
+"""
 
 from __future__ import annotations
 
+import logging
 import re
 from collections.abc import Mapping
 from pathlib import Path
@@ -15,14 +23,17 @@ from prosthesis_grasp.errors import ConfigError, ModelError, ProsthesisGraspErro
 if TYPE_CHECKING:
     import gymnasium as gym
 
+    from prosthesis_grasp.envs.contract import ObservationContract
     from prosthesis_grasp.training.config import TrainConfig
 
 __all__ = [
+    "CONTRACT_FILE",
     "MODEL_FILE",
     "NORM_FILE",
     "SHIPPED_DIR",
     "LoadedPolicy",
     "PolicyNotFoundError",
+    "contract_for_config",
     "load_policy",
     "shipped_policy_dir",
 ]
@@ -33,12 +44,19 @@ SHIPPED_DIR = resource_dir("prosthesis_grasp.policies", "shipped")
 MODEL_FILE = "model.zip"
 NORM_FILE = "vecnormalize.pkl"
 CONFIG_FILE = "config.yaml"
+#: The policy's observation contract (``prosthesis_grasp.envs.contract.CONTRACT_FILE``; named
+#: here too so that loading a policy's files does not import the envs).
+CONTRACT_FILE = "contract.json"
+
+logger = logging.getLogger(__name__)
 
 _CHECKPOINT = re.compile(r"^(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip$")
 #: What to do about an observation of the wrong shape, in every such message.
 _MAKE_ENV_HINT = (
     "build the env with policy.make_env(), which uses the env settings saved with the policy"
 )
+#: What to do about an observation that breaks the policy's contract, in every such message.
+_MISMATCH_HINT = "the env differs from the one the policy was trained on; " + _MAKE_ENV_HINT
 
 
 class PolicyNotFoundError(ProsthesisGraspError, FileNotFoundError):
@@ -55,6 +73,9 @@ class LoadedPolicy:
         config_file: the run's ``config.yaml`` (``None`` when there is none).
         source: the model file.
         name: a short label: ``shipped``, the run folder's name, or the checkpoint's file name.
+
+    Args:
+        contract: the policy's observation contract (``None``: unknown, see :attr:`contract`).
     """
 
     def __init__(
@@ -64,6 +85,7 @@ class LoadedPolicy:
         config_file: Path | None,
         source: Path,
         name: str | None = None,
+        contract: ObservationContract | None = None,
     ) -> None:
         self.model = model
         self.normalizer = normalizer
@@ -73,10 +95,37 @@ class LoadedPolicy:
             name = source.parent.name if source.name == MODEL_FILE else source.stem
         self.name = name
         self._config: TrainConfig | None = None
-        #: The shape of each observation key the model takes, checked at every predict().
-        self._obs_shapes: dict[str, tuple[int, ...]] = {
-            key: tuple(sub.shape) for key, sub in model.observation_space.spaces.items()
+        self._contract = contract
+        #: The shape and dtype of each observation key the model takes, checked at every
+        #: predict() when the policy has no contract.
+        self._obs_arrays: dict[str, tuple[tuple[int, ...], np.dtype[Any]]] = {
+            key: (tuple(sub.shape), np.dtype(sub.dtype))
+            for key, sub in model.observation_space.spaces.items()
         }
+
+    @property
+    def contract(self) -> ObservationContract:
+        """The policy's observation contract: its ``contract.json``, else derived from its
+        ``config.yaml`` (read at load).
+
+        Raises:
+            ConfigError: the policy has neither, so its observation is unknown.
+        """
+        if self._contract is None:
+            raise ConfigError(
+                f"policy {str(self.source)!r} has no {CONTRACT_FILE} beside it and no "
+                f"{CONFIG_FILE} to derive one from, so its observation contract (observed and "
+                "imagined points, motors, control rate) is unknown; load a run directory "
+                "written by `prosthesis-grasp train`, or save the contract of the env it was "
+                f"trained on beside it (env.unwrapped.contract.save(folder)); its model takes "
+                f"{_space_shapes(self.observation_space)}"
+            )
+        return self._contract
+
+    @property
+    def has_contract(self) -> bool:
+        """Whether the policy's observation contract is known."""
+        return self._contract is not None
 
     @property
     def observation_space(self) -> Any:
@@ -141,36 +190,27 @@ class LoadedPolicy:
                 )
 
     def check_observation(self, observation: Any) -> dict[str, Any]:
-        """``observation`` restricted to the policy's keys, after checking their shapes (one
-        observation or a batch of them); extra keys (``depth``, ``rgb``) are left out.
+        """``observation`` restricted to the policy's keys, after checking it against the
+        policy's contract (:meth:`ObservationContract.check
+        <prosthesis_grasp.envs.contract.ObservationContract.check>`: keys, shapes, dtypes, the
+        cloud's labels; one observation or a batch of them), or against the model's
+        observation space (keys, shapes, dtypes) for a policy without a contract; extra keys
+        (``depth``, ``rgb``) are left out.
 
         Raises:
-            ConfigError: not a dict, a key missing, or a shape other than the policy's.
+            ObservationMismatchError: not a dict, a key missing, a shape or dtype other than the
+                policy's, labels that are not the contract's.
         """
-        expected = self._obs_shapes
-        if not isinstance(observation, Mapping):
-            raise ConfigError(
-                f"policy {self.name!r} takes a dict observation with keys "
-                f"{', '.join(expected)}; got {type(observation).__name__}"
+        from prosthesis_grasp.envs.contract import check_arrays
+
+        taker = f"policy {self.name!r}"
+        if self._contract is not None:
+            return self._contract.check(
+                observation, batch=None, extra=True, taker=taker, hint=_MISMATCH_HINT
             )
-        missing = [key for key in expected if key not in observation]
-        if missing:
-            raise ConfigError(
-                f"observation lacks {', '.join(map(repr, missing))}; policy {self.name!r} takes "
-                f"{_space_shapes(self.observation_space)}; {_MAKE_ENV_HINT}"
-            )
-        selected: dict[str, Any] = {}
-        for key, want in expected.items():
-            value = observation[key]
-            shape = tuple(np.shape(value))
-            if shape != want and shape[1:] != want:
-                raise ConfigError(
-                    f"observation {key!r} has shape {shape}; policy {self.name!r} takes {want} "
-                    f"(or a batch (n, {', '.join(map(str, want))})): the env differs from the "
-                    f"one the policy was trained on; {_MAKE_ENV_HINT}"
-                )
-            selected[key] = value
-        return selected
+        return check_arrays(
+            observation, self._obs_arrays, batch=None, extra=True, taker=taker, hint=_MISMATCH_HINT
+        )
 
     def normalize(self, obs: Any) -> Any:
         """Return ``obs`` with the run's observation normalisation applied (a copy)."""
@@ -191,7 +231,7 @@ class LoadedPolicy:
         Actions are in the env's normalised units ([-1, 1] motor velocity fractions).
 
         Raises:
-            ConfigError: the observation's shapes are not the policy's (see
+            ObservationMismatchError: the observation breaks the policy's contract (see
                 :meth:`check_observation`).
         """
         obs = self.normalize(self.check_observation(observation))
@@ -222,8 +262,9 @@ def shipped_policy_dir() -> Path:
     return SHIPPED_DIR
 
 
-def _resolve(path: Path) -> tuple[Path, Path, Path | None]:
-    """Return (model file, where its normalisation file belongs, config file or None)."""
+def _resolve(path: Path) -> tuple[Path, Path, Path | None, Path]:
+    """Return (model file, where its normalisation file belongs, config file or None, where
+    its contract belongs)."""
     if path.is_dir():
         model = path / MODEL_FILE
         if not model.is_file():
@@ -232,16 +273,17 @@ def _resolve(path: Path) -> tuple[Path, Path, Path | None]:
                 "written by `prosthesis-grasp train`, or a checkpoint .zip inside its checkpoints/"
             )
         config = path / CONFIG_FILE
-        return model, path / NORM_FILE, config if config.is_file() else None
+        return model, path / NORM_FILE, config if config.is_file() else None, path / CONTRACT_FILE
     if path.is_file() and path.suffix == ".zip":
         match = _CHECKPOINT.match(path.name)
         if match is not None:
             norm = path.with_name(f"{match['prefix']}_vecnormalize_{match['steps']}_steps.pkl")
-            config = path.parent.parent / CONFIG_FILE
+            run = path.parent.parent
         else:
             norm = path.with_name(NORM_FILE)
-            config = path.with_name(CONFIG_FILE)
-        return path, norm, config if config.is_file() else None
+            run = path.parent
+        config = run / CONFIG_FILE
+        return path, norm, config if config.is_file() else None, run / CONTRACT_FILE
     raise PolicyNotFoundError(
         f"no policy at {str(path)!r}; give a run directory (holding {MODEL_FILE}) or a model .zip"
     )
@@ -307,6 +349,58 @@ def _load_normalizer(norm_file: Path, model: Any) -> Any:
     return normalizer
 
 
+def contract_for_config(config: TrainConfig) -> ObservationContract | None:
+    """The observation contract of a training config's env: its ``env_kwargs`` over the env's
+    defaults (``None`` for an env id other than the grasp env's, whose contract is unknown).
+
+    Raises:
+        UnknownNameError, ConfigError: env settings the contract refuses (an unknown hand).
+    """
+    from prosthesis_grasp._registration import ENV_IDS
+    from prosthesis_grasp.envs.contract import ObservationContract
+
+    if config.env_id not in ENV_IDS.values():
+        return None
+    return ObservationContract.for_env_kwargs(config.env_kwargs)
+
+
+def _policy_contract(
+    model_file: Path, contract_file: Path, config_file: Path | None, model: Any
+) -> ObservationContract | None:
+    """The policy's contract (its file, else derived from its config), checked against the
+    model's observation space; ``None`` when neither is there."""
+    from prosthesis_grasp.envs.contract import ObservationContract
+    from prosthesis_grasp.training.config import load_config
+
+    if contract_file.is_file():
+        contract: ObservationContract | None = ObservationContract.load(contract_file)
+        origin = repr(str(contract_file))
+    elif config_file is not None:
+        contract = contract_for_config(load_config(config_file))
+        origin = f"the env settings of {str(config_file)!r}"
+        if contract is None:
+            return None
+        logger.info("policy %s has no %s; its contract is derived from %s", model_file,
+                    CONTRACT_FILE, origin)  # fmt: skip
+    else:
+        return None
+    assert contract is not None
+    space = model.observation_space
+    given = {key: (tuple(sub.shape), np.dtype(sub.dtype)) for key, sub in space.spaces.items()}
+    wanted = {key: (contract.shapes[key], contract.dtypes[key]) for key in contract.shapes}
+    if given != wanted:
+
+        def text(arrays: dict[str, tuple[tuple[int, ...], np.dtype[Any]]]) -> str:
+            return ", ".join(f"{k!r} {shape} {dtype}" for k, (shape, dtype) in arrays.items())
+
+        raise ModelError(
+            f"policy {str(model_file)!r} does not fit its observation contract ({origin}): the "
+            f"model takes {text(given)}, the contract gives {text(wanted)}; give the "
+            f"{CONTRACT_FILE} (or {CONFIG_FILE}) saved with this model"
+        )
+    return contract
+
+
 def _trained_unnormalised(config_file: Path | None) -> bool:
     """Whether the config saved with a policy says its run used no VecNormalize."""
     if config_file is None:
@@ -329,14 +423,21 @@ def load_policy(path: str | Path | None = None, *, normalize: bool | None = None
         normalize: ``None`` follows the files (above); ``True`` requires the statistics;
             ``False`` runs the policy on raw observations, the statistics not loaded.
 
+    The policy's observation contract is its ``contract.json``, else the one derived from its
+    ``config.yaml`` (:func:`contract_for_config`); either must fit the model's observation
+    space.
+
     Raises:
         PolicyNotFoundError: nothing to load there (or nothing shipped yet).
         ModelError: the model is not an SB3 PPO model, the normalisation file does not hold
-            VecNormalize statistics of its shapes, or it is missing (see above).
+            VecNormalize statistics of its shapes, or it is missing (see above); the contract
+            does not fit the model.
+        DataFormatError: a ``contract.json`` that cannot be read (names the file and field).
     """
     folder = shipped_policy_dir() if path is None else Path(path)
-    model_file, norm_file, config_file = _resolve(folder)
+    model_file, norm_file, config_file, contract_file = _resolve(folder)
     model = _load_model(model_file)
+    contract = _policy_contract(model_file, contract_file, config_file, model)
     normalizer = None
     if normalize is not False:
         if norm_file.is_file():
@@ -355,4 +456,4 @@ def load_policy(path: str | Path | None = None, *, normalize: bool | None = None
                 "pass normalize=False to run it on raw observations"
             )
     name = "shipped" if path is None else None
-    return LoadedPolicy(model, normalizer, config_file, model_file, name)
+    return LoadedPolicy(model, normalizer, config_file, model_file, name, contract)

@@ -3,6 +3,7 @@
 A run directory holds::
 
     config.yaml        the config it ran with (keyed by env id, so `train --config` re-runs it)
+    contract.json      the policy's observation contract (``envs.contract``): what it observes
     args.json          the step budget, seed, vectorisation, command line, library versions
     git.json           the commit of the code (and whether tracked files differed from it)
     model.zip          the final PPO model
@@ -35,17 +36,23 @@ from typing import Any
 import yaml
 
 from prosthesis_grasp.errors import ConfigError
-from prosthesis_grasp.policies.loading import MODEL_FILE, NORM_FILE, PolicyNotFoundError
+from prosthesis_grasp.policies.loading import (
+    CONTRACT_FILE,
+    MODEL_FILE,
+    NORM_FILE,
+    PolicyNotFoundError,
+    contract_for_config,
+)
 from prosthesis_grasp.training.config import TrainConfig, load_config
 from prosthesis_grasp.training.provenance import git_info, library_versions
 from prosthesis_grasp.training.vec import make_vec_env
 
-__all__ = ["RUN_FILES", "TrainResult", "build_model", "new_run_dir", "train"]
+__all__ = ["RUN_FILES", "TrainResult", "build_model", "new_run_dir", "train", "write_contract"]
 
 logger = logging.getLogger(__name__)
 
 #: Files every finished run directory holds.
-RUN_FILES = ("config.yaml", "args.json", "git.json", MODEL_FILE, "train.json")
+RUN_FILES = ("config.yaml", CONTRACT_FILE, "args.json", "git.json", MODEL_FILE, "train.json")
 
 _CHECKPOINT = re.compile(r"^rl_model_(?P<steps>\d+)_steps\.zip$")
 
@@ -190,6 +197,17 @@ class _FreshRunDir:
                 child.unlink(missing_ok=True)
 
 
+def write_contract(run_dir: Path, config: TrainConfig) -> Path | None:
+    """Write the observation contract of ``config``'s env to ``run_dir/contract.json``, where
+    :func:`~prosthesis_grasp.policies.loading.load_policy` reads it (``None``: an env whose
+    contract is unknown, nothing written)."""
+    contract = contract_for_config(config)
+    if contract is None:
+        logger.warning("no observation contract for env %s; none written", config.env_id)
+        return None
+    return contract.save(run_dir / CONTRACT_FILE)
+
+
 def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
     """Imitate the config's baseline (see :mod:`~prosthesis_grasp.training.warmstart`); write
     ``warm_start.json`` and the imitation as checkpoint 0, against which PPO's fine-tuning is
@@ -291,6 +309,9 @@ def train(
                 yaml.safe_dump({config.env_id: config.to_dict()}, sort_keys=False),
                 encoding="utf-8",
             )
+        if fresh is not None or not (run_dir / CONTRACT_FILE).is_file():
+            # Beside the config from the start: the checkpoints carry it too.
+            write_contract(run_dir, config)
         venv = make_vec_env(
             config.env_id,
             config.env_kwargs,

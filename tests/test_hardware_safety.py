@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import logging
+import re
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from prosthesis_grasp.errors import ConfigError, UnknownNameError
+from prosthesis_grasp.errors import ConfigError, HardwareError, UnknownNameError
 from prosthesis_grasp.hardware.presets import open_pose_units, preset_targets
 from prosthesis_grasp.hardware.safety import Fault, SafeHand, SafetyConfig
 from prosthesis_grasp.hardware.sim_hand import FirstOrderPlant, PlantConfig, PlantHand
@@ -155,7 +158,7 @@ def test_stop_and_cancel_win_over_motion():
 
 
 def test_safety_config_errors():
-    with pytest.raises(UnknownNameError, match="no safe state 'drop'; safe states are"):
+    with pytest.raises(UnknownNameError, match="no safe state 'drop'; safe states are: hold, open"):
         SafetyConfig(safe_state="drop")
     with pytest.raises(
         ConfigError, match=r"watchdog_timeout_s must be finite and positive; got 0\.0"
@@ -191,3 +194,66 @@ def test_plant_is_deterministic():
         p.set_velocity_target("mrl", -40)
         p.step(0.05)
     assert a.positions().tobytes() == b.positions().tobytes()
+
+
+class UnpluggableHand(PlantHand):
+    """A plant hand whose link fails once unplugged, as a serial port that disappears: every
+    command raises the transport's error, and ``link_error`` says why from the first failure
+    on (as the serial driver's)."""
+
+    ERROR = "write to '/dev/ttyUSB0' failed: [Errno 5] Input/output error"
+
+    def __init__(self, plant, *, clock) -> None:
+        super().__init__(plant, clock=clock)
+        self.unplugged = False
+        self.failed = False
+
+    @property
+    def link_error(self):
+        return self.ERROR if self.failed else None
+
+    def _write(self) -> None:
+        if self.unplugged:
+            self.failed = True
+            raise HardwareError(self.ERROR)
+
+    def set_motor_position(self, motor, position):
+        self._write()
+        super().set_motor_position(motor, position)
+
+    def set_motor_speed(self, motor, speed):
+        self._write()
+        super().set_motor_speed(motor, speed)
+
+
+def test_a_failed_hand_link_latches_serial_error_and_a_reset_does_not_clear_it(caplog):
+    clock = FakeClock()
+    plant = FirstOrderPlant()
+    hand = UnpluggableHand(plant, clock=clock)
+    safe = SafeHand(hand, SafetyConfig(max_slew_units_per_s=(100, 100, 100)), clock=clock)
+    run(clock, safe, 0.2, each=lambda: safe.set_positions([0, 200, 0]))
+    assert 10 < plant.positions()[1] < 40 and safe.faults == Fault.NONE
+    hand.unplugged = True
+    with caplog.at_level(logging.ERROR, logger="prosthesis_grasp.hardware.safety"):
+        run(clock, safe, 0.1, each=lambda: safe.set_positions([0, 200, 0]))
+    assert safe.faults & Fault.SERIAL_ERROR and safe.latched
+    assert re.fullmatch(
+        r"sending mrl position \d+ to the hand failed: " + re.escape(UnpluggableHand.ERROR),
+        safe.fault_reason,
+    )
+    assert (
+        f"SERIAL_ERROR fault: {safe.fault_reason}; safe state 'hold' not sent: the hand's link "
+        f"is down ({UnpluggableHand.ERROR}), nothing reaches the hand, which keeps its last "
+        f"command" in caplog.text
+    )
+    assert safe.stats.serial_trips == 1 and safe.stats.unsent == 1
+    assert safe.stats.rejected > 0  # the commands that kept coming were refused
+    safe.reset()
+    run(clock, safe, 0.02)
+    assert safe.faults & Fault.SERIAL_ERROR  # the link is still down: latched again
+    assert safe.fault_reason == f"the hand's link failed: {UnpluggableHand.ERROR}"
+    assert safe.reasons[Fault.SERIAL_ERROR].startswith("sending mrl position")
+    hand.unplugged = hand.failed = False  # plugged back in: a reset clears the latch
+    safe.reset()
+    run(clock, safe, 0.02)
+    assert safe.faults == Fault.NONE and safe.faults_seen & Fault.SERIAL_ERROR

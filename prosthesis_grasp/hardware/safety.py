@@ -258,6 +258,7 @@ class SafeHand(HandInterface):
                 state,
                 self.hand.link_error or reason,
             )
+            self._idle()
             return
         logger.error(
             "%s fault: %s; the hand goes to its safe state (%s)", fault.name, reason, state
@@ -291,11 +292,15 @@ class SafeHand(HandInterface):
         """Record a heartbeat from the controller (arms heartbeat supervision)."""
         self._last_heartbeat = self._clock() if now is None else now
 
-    def _hold(self) -> None:
+    def _idle(self) -> None:
+        """Stop every ramp and speed command here (nothing more is sent to the hand)."""
         self._desired[:] = np.nan
         self._ramp[:] = np.nan
         self._speed_mode[:] = True
         self._speeds[:] = 0.0
+
+    def _hold(self) -> None:
+        self._idle()
         for name in MOTOR_NAMES:
             self._to_hand(f"{name} speed 0", self.hand.set_motor_speed, name, 0)
 
@@ -410,7 +415,10 @@ class SafeHand(HandInterface):
     def service(self, now: float | None = None) -> None:
         """Service the hand, supervise the watchdog and heartbeat, advance the ramps."""
         now = self._clock() if now is None else now
-        self._to_hand("service", self.hand.service, now)
+        try:
+            self.hand.service(now)
+        except OSError as exc:
+            self.trip(Fault.SERIAL_ERROR, f"servicing the hand failed: {exc}")
         self._supervise(now)
         dt = 0.0 if self._last_service is None else max(0.0, now - self._last_service)
         self._last_service = now

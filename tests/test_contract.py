@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import pickle
 import re
 import shutil
 from pathlib import Path
@@ -132,6 +133,12 @@ def test_env_observation_is_the_contracts_observation_of_its_own_state() -> None
 def test_env_contract_counts_the_wrist_actions() -> None:
     contract = ObservationContract.for_env_kwargs({"wrist_correction": True})
     assert contract.n_actions == 6 and contract.action_space().shape == (6,)
+    env = MiaGraspEnv(objects=["can_00"], wrist_correction=True)
+    try:
+        assert env.contract == contract
+        assert env.action_space == contract.action_space()
+    finally:
+        env.close()
     # The env's defaults fill the rest.
     assert (contract.n_observed, contract.n_imagined, contract.control_hz) == (512, 96, 20.0)
 
@@ -311,8 +318,17 @@ def test_check_names_the_key_what_was_expected_and_what_came(small: ObservationC
         small.check(batch, batch=None)
 
 
-def test_mismatch_is_a_config_error() -> None:
-    assert issubclass(ObservationMismatchError, ConfigError)
+def test_contract_and_its_error_pickle(small: ObservationContract) -> None:
+    """Both cross process boundaries (subprocess vec envs, the bridge's workers)."""
+    again = pickle.loads(pickle.dumps(small))
+    assert again == small
+    np.testing.assert_array_equal(
+        again.proprio([0.1] * 3, [0.2] * 3), small.proprio([0.1] * 3, [0.2] * 3)
+    )
+    error = pickle.loads(
+        pickle.dumps(ObservationMismatchError("observation lacks 'task'", key="task"))
+    )
+    assert isinstance(error, ConfigError) and str(error) == "observation lacks 'task'"
 
 
 def test_require_compatible_lists_each_difference(small: ObservationContract) -> None:

@@ -247,6 +247,27 @@ def test_fit_points_resamples_each_kind_in_order_and_pads_an_empty_view() -> Non
         contract.fit_points(np.zeros((4, 4), np.float32))
 
 
+def test_scalar_labels_fit_and_check(small: ObservationContract) -> None:
+    scalar = dataclasses.replace(small, label_mode="scalar")
+    cloud = np.zeros((20, 4), np.float32)
+    cloud[:, 0] = np.arange(20)
+    cloud[:15, 3] = 1.0
+    cloud[15:, 3] = -1.0
+    fitted = scalar.fit_points(cloud)
+    np.testing.assert_array_equal(fitted[:, 3], [1.0] * 8 + [-1.0] * 4)
+    np.testing.assert_array_equal(fitted[8:, 0], [15, 16, 17, 18])
+    obs = scalar.observation(cloud, np.zeros(3), np.zeros(3), 0.0, 1.0, "idle")
+    fitted[9, 3] = 1.0
+    with pytest.raises(
+        ObservationMismatchError,
+        match=re.escape(
+            "observation 'points' row 9 has labels [1.0]; the observation contract takes scalar "
+            "labels in column 3: +1 observed (rows 0-7), -1 imagined (rows 8-11), 0 padding"
+        ),
+    ):
+        scalar.check({**obs, "points": fitted})
+
+
 def test_observation_fits_a_cloud_of_another_length(small: ObservationContract) -> None:
     obs = small.observation(_cloud(30, 9), np.zeros(3), np.zeros(3), 0.2, 1.0, "engaged")
     assert obs["points"].shape == (12, 5)

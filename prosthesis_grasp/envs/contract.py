@@ -104,7 +104,8 @@ def check_arrays(
         batch: ``False``: one observation; ``True``: a batch ``(n, *shape)``; ``None``: either.
         extra: whether keys outside ``expected`` are allowed (they are left out of the result).
         taker: who takes the observation, for the messages (``policy 'shipped'``).
-        hint: what to do about a mismatch, appended to every message.
+        hint: what to do about a mismatch, appended to each message (but that of an
+            observation that is not a dict).
 
     Returns:
         The expected keys' values (as arrays), in ``expected``'s order.

@@ -93,8 +93,11 @@ def test_check_hand_on_a_port_that_does_not_exist():
 def test_check_hand_on_a_port_that_cannot_be_opened(tmp_path):
     directory = tmp_path / "not_a_port"
     directory.mkdir()
-    with pytest.raises(HardwareError, match=re.escape(f"cannot open serial port '{directory}'")):
+    with pytest.raises(
+        HardwareError, match=re.escape(f"cannot open serial port '{directory}'")
+    ) as info:
         check_hand(str(directory))
+    assert str(info.value).endswith(f"; {PORT_HINT}")
 
 
 def test_check_hand_when_the_link_fails_during_the_check():

@@ -19,7 +19,6 @@ Each returns a report with ``ok`` and ``lines()`` (what the CLI prints).
 from __future__ import annotations
 
 import logging
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -32,18 +31,11 @@ from prosthesis_grasp.errors import HardwareError, ProtocolError
 from prosthesis_grasp.hardware.driver import MiaSerialDriver
 from prosthesis_grasp.hardware.serial_protocol import STREAM_CODES
 from prosthesis_grasp.hardware.transmission import units_to_rad
-from prosthesis_grasp.hardware.transport import SerialTransport, Transport
+from prosthesis_grasp.hardware.transport import PORT_HINT, SerialTransport, Transport
 
-__all__ = ["CanCheck", "HandCheck", "check_can", "check_hand"]
+__all__ = ["PORT_HINT", "CanCheck", "HandCheck", "check_can", "check_hand"]
 
 logger = logging.getLogger(__name__)
-
-#: What to check when the hand's port cannot be used.
-PORT_HINT = (
-    "check that the hand is plugged in and switched on, and the port's name "
-    "(`ls /dev/ttyUSB* /dev/ttyACM*`; the user needs read and write access, e.g. the dialout "
-    "group)"
-)
 
 
 def _nan3() -> NDArray[np.float64]:
@@ -121,20 +113,6 @@ class HandCheck:
         return out
 
 
-def _is_device_path(port: str) -> bool:
-    """Whether a port names a device file (not a pyserial URL such as ``loop://``)."""
-    return "://" not in port
-
-
-def _open_port(port: str) -> SerialTransport:
-    if _is_device_path(port) and not os.path.exists(port):
-        raise HardwareError(f"serial port {port!r} does not exist; {PORT_HINT}")
-    try:
-        return SerialTransport(port)
-    except HardwareError as exc:
-        raise HardwareError(f"{exc}; {PORT_HINT}") from exc
-
-
 def check_hand(
     port_or_transport: str | Transport,
     *,
@@ -158,7 +136,7 @@ def check_hand(
     check_positive("timeout_s", timeout_s, unit="s")
     transport: Transport
     if isinstance(port_or_transport, str):
-        transport, owned = _open_port(port_or_transport), True
+        transport, owned = SerialTransport(port_or_transport), True
     else:
         transport, owned = port_or_transport, False
     driver = MiaSerialDriver(transport, clock=clock)

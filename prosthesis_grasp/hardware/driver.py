@@ -201,7 +201,8 @@ class MiaSerialDriver(BackgroundService, HandInterface):
     # ------------------------------------------------------------------ replies
 
     def service(self, now: float | None = None) -> None:
-        """Send the keep-alive when due, then read and parse every complete reply line."""
+        """Send the keep-alive when due, then read and parse every complete reply line; once
+        the link has failed, do nothing (:attr:`link_error`)."""
         now = self._clock() if now is None else now
         if self._link_error is not None:
             return

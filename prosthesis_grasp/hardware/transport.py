@@ -14,10 +14,16 @@ from typing import Protocol, runtime_checkable
 
 from prosthesis_grasp.errors import HardwareError
 
-__all__ = ["FdTransport", "SerialTransport", "Transport", "open_pty_pair"]
+__all__ = ["PORT_HINT", "FdTransport", "SerialTransport", "Transport", "open_pty_pair"]
 
 #: The Mia hand's serial baud rate (docs/MIA_HAND.md; serial_port.cpp: BAUD_115200).
 MIA_BAUD_RATE = 115200
+#: What to check when the hand's serial port cannot be used.
+PORT_HINT = (
+    "check that the hand is plugged in and switched on, and the port's name "
+    "(`ls /dev/ttyUSB* /dev/ttyACM*`; the user needs read and write access, e.g. the dialout "
+    "group)"
+)
 
 
 @runtime_checkable
@@ -43,16 +49,19 @@ class SerialTransport:
         baudrate: bits per second (115200 for the Mia hand).
 
     Raises:
-        HardwareError: the port cannot be opened.
+        HardwareError: the port does not exist or cannot be opened (the message says what to
+            check).
     """
 
     def __init__(self, port: str, baudrate: int = MIA_BAUD_RATE) -> None:
         import serial  # pyserial; imported here so that importing the package stays light
 
+        if "://" not in port and not os.path.exists(port):
+            raise HardwareError(f"serial port {port!r} does not exist; {PORT_HINT}")
         try:
             self._serial = serial.serial_for_url(port, baudrate=baudrate, timeout=0)
         except (serial.SerialException, ValueError, OSError) as exc:
-            raise HardwareError(f"cannot open serial port {port!r}: {exc}") from exc
+            raise HardwareError(f"cannot open serial port {port!r}: {exc}; {PORT_HINT}") from exc
         self.port = port
         self._lock = threading.Lock()
 

@@ -631,3 +631,22 @@ def test_hand_lost_counts_for_the_run_only_once_the_hand_had_answered():
     finally:
         driver.close()
         firmware.close()
+
+
+def test_a_send_error_of_the_shared_handle_reaches_the_sender_and_nothing_is_echoed():
+    failing = FailingBus(_channel())
+    shared = SharedBus(failing)
+    sender, other = shared.endpoint("sender"), shared.endpoint("other")
+    frame = can.Message(arbitration_id=0x20, data=b"\x01", is_extended_id=False)
+    try:
+        failing.fail_send = True
+        with pytest.raises(can.CanOperationError, match=re.escape("transmit buffer full")):
+            sender.send(frame)
+        assert other.recv(timeout=0.05) is None  # a frame that never left is not echoed
+        failing.fail_send = False
+        sender.send(frame)
+        assert other.recv(timeout=1.0) is not None
+    finally:
+        shared.shutdown()
+    with pytest.raises(can.CanOperationError, match=re.escape("is shut down")):
+        sender.send(frame)

@@ -1,20 +1,27 @@
-"""Bench: the hardware-in-the-loop session at 50 Hz (camera -> perception -> policy -> trigger ->
-driver) on the MuJoCo hand, with each cycle's command delivered over the CAN client, the virtual
-bus, CanBridge (safety layer), the serial driver, a pty and the simulated firmware, against a
-baseline measured in the same process and session whose driver stage writes the targets
-straight into the plant.
+"""Bench: the bridge session with the shipped policy, its latency against an in-process baseline,
+and its parity with the env.
 
-End-to-end latency of a cycle = its release -> the firmware's log of that cycle's command (the
-delivery probe dithers the MRL target by one unit each cycle so every command is found in the
-log; baseline: release -> the plant call returns). Prints median and p99 against the
-100-125 ms controller-delay budget of Farrell and Weir 2007 and seed 004's 200 ms
-response-time requirement 3(e), the ratios bridge / baseline, overruns (with the stage that
-was slowest in each overrun cycle), release jitter and the issue's target (p99 < 20 ms, no
-overrun in 60 s). Baseline runs come before and after the bridge run (half each), so that a
-load change on the machine shows as a difference between the two.
+Latency (default): the loop at 50 Hz (camera -> perception -> policy -> trigger -> driver) on
+the simulated hand (the grasp env's episode), with each cycle's command delivered over the CAN
+client, the virtual bus, CanBridge (safety layer), the serial driver, a pty and the simulated
+firmware, against a baseline measured in the same process and session whose driver stage writes
+the targets straight into the plant. End-to-end latency of a cycle = its release -> the
+firmware's log of that cycle's command (the delivery probe dithers the MRL target by one unit
+each cycle so every command is found in the log; baseline: release -> the plant call returns).
+Prints median and p99 against the 100-125 ms controller-delay budget of Farrell and Weir 2007
+and seed 004's 200 ms response-time requirement 3(e), the ratios bridge / baseline, overruns
+(with the stage that was slowest in each overrun cycle), release jitter and the issue's target
+(p99 < 20 ms, no overrun in 60 s). Baseline runs come before and after the bridge run (half
+each), so that a load change on the machine shows as a difference between the two.
 
-Usage: MUJOCO_GL=egl python bench/bridge.py [--duration 60] [--baseline 20] [--no-gc-control]
-[--switch-interval S] [--nice N]
+Parity (``--parity N``): the shipped policy on N planned episodes (protocol v2's plan over the
+seen split: the same objects and reset seeds) run in the env in-process and through the whole
+chain (CAN -> bridge -> serial over a pty -> simulated firmware -> the env's episode) at the
+policy's 20 Hz; prints both success rates with Wilson 95 % intervals, the paired table and
+whether the bridge's rate lies in the env's interval.
+
+Usage: MUJOCO_GL=egl python bench/bridge.py [--policy shipped] [--duration 60] [--baseline 20]
+[--no-gc-control] [--switch-interval S] [--nice N]; python bench/bridge.py --parity 40
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ import time
 
 import numpy as np
 
+from prosthesis_grasp.hardware.agents import policy_env_kwargs, resolve_policy_loader
 from prosthesis_grasp.hardware.realtime import LatencyStats, LoopStats, RealtimeLoop
 from prosthesis_grasp.hardware.session import BridgeSession, SessionConfig
 
@@ -58,7 +66,7 @@ def baseline_run(session: BridgeSession, duration: float, gc_control: bool) -> L
     stages = session.stages()
     stages[-1] = ("driver", session.plant.set_position_targets_rad)
     loop = RealtimeLoop(
-        stages, rate_hz=session.config.rate_hz, clock=time.monotonic, gc_control=gc_control
+        stages, rate_hz=session.rate_hz, clock=time.monotonic, gc_control=gc_control
     )
     return loop.run(duration_s=duration)
 
@@ -69,6 +77,16 @@ def main() -> None:
     parser.add_argument("--baseline", type=float, default=20.0, help="baseline runs, s in all")
     parser.add_argument("--rate", type=float, default=50.0, help="loop rate, Hz")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--policy", default="shipped", help="the policy in the loop (default: the shipped one)"
+    )
+    parser.add_argument(
+        "--parity",
+        type=int,
+        default=None,
+        metavar="N",
+        help="instead of the latency run: N planned episodes in the env and through the bridge",
+    )
     parser.add_argument(
         "--no-gc-control", action="store_true", help="leave the automatic garbage collector on"
     )
@@ -86,6 +104,9 @@ def main() -> None:
         "needs the privilege; 0: unchanged)",
     )
     args = parser.parse_args()
+    if args.parity is not None:
+        parity(args.parity, args.seed, args.policy)
+        return
     if args.nice:
         try:
             print(f"nice value now {os.nice(args.nice)}")
@@ -101,10 +122,17 @@ def main() -> None:
     # so the probe measures the transport, not the safety ramp (which takes 0.27 s to carry the
     # MRL through a full closure at its 840 units/s default and would hold back the probe's
     # value for that long).
-    config = SessionConfig(rate_hz=args.rate, seed=args.seed, max_slew_units_per_s=UNLIMITED)
+    config = SessionConfig(
+        env_kwargs=policy_env_kwargs(args.policy),
+        rate_hz=args.rate,
+        seed=args.seed,
+        max_slew_units_per_s=UNLIMITED,
+    )
     if args.switch_interval is not None:
         config = dataclasses.replace(config, switch_interval_s=args.switch_interval)
-    with BridgeSession(config) as session:
+    print(f"policy {args.policy!r} at {args.rate:g} Hz")
+    with BridgeSession(config, resolve_policy_loader(args.policy)) as session:
+        session.begin_episode(seed=args.seed)
         print(f"thread switch interval {sys.getswitchinterval() * 1e3:g} ms")
         baseline_run(session, 1.0, gc_control)  # warm-up: GL contexts, caches
         base_a = baseline_run(session, args.baseline / 2, gc_control)
@@ -112,7 +140,7 @@ def main() -> None:
         received = session.delivery_times()
         sent = session.probe_send_times()
         base_b = baseline_run(session, args.baseline / 2, gc_control)
-        grasp = (session.in_reach_at, session.grasp_closed_at)
+        grasp = (session.in_reach_at, session.grasp_closed_at, session.plant.outcome)
         strain = session.client.state().strain[:, 0]
         bridge, firmware = session.bridge.stats, session.firmware
     load = os.getloadavg()
@@ -144,13 +172,69 @@ def main() -> None:
         f" ({p99 * 1e3:.2f} ms); overruns in {args.duration:g} s: {full.overruns} (target 0)"
     )
     print(
-        f"grasp (loop times of the first run, the warm-up and baseline A): object in reach at "
-        f"{grasp[0]} s, closed at {grasp[1]} s; normal strain at the end "
+        f"grasp (episode times of the one episode the runs share): object in reach at "
+        f"{grasp[0]} s, closed at {grasp[1]} s, outcome "
+        f"{(grasp[2] or {}).get('outcome', 'none yet')}; normal strain at the end "
         f"{strain.tolist()}; bridge frames {bridge.received} received, {bridge.malformed} "
         f"malformed; firmware commands {firmware.commands}, malformed {firmware.malformed}, "
         f"physics time dropped {firmware.dropped_s:.3f} s"
     )
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at the end")
+
+
+def parity(n_episodes: int, seed: int, policy: str) -> None:
+    """The shipped policy's planned episodes in the env and through the bridge, paired."""
+    import torch
+
+    import prosthesis_grasp
+    from prosthesis_grasp.policies.loading import load_policy
+    from prosthesis_grasp.training.evaluation import make_plan, run_episodes
+    from prosthesis_grasp.training.report import wilson_interval
+
+    torch.set_num_threads(1)
+    env_kwargs = policy_env_kwargs(policy)
+    env = prosthesis_grasp.make_env("mia_grasp", **env_kwargs)
+    objects = env.unwrapped.object_names
+    plan = make_plan(objects, seed, episodes=n_episodes)[:n_episodes]
+    split = env_kwargs.get("split", "seen")
+    print(f"parity: {len(plan)} planned episodes of the {split!r} split, policy {policy!r}")
+    start = time.perf_counter()
+    records = run_episodes(env, load_policy(), plan, description="env")
+    env.close()
+    env_s = time.perf_counter() - start
+    config = SessionConfig(env_kwargs=env_kwargs, emg="none", seed=seed)
+    bridge = []
+    start = time.perf_counter()
+    with BridgeSession(config, resolve_policy_loader(policy)) as session:
+        for p, record in zip(plan, records, strict=True):
+            run = session.run_episode(p.object, p.reset_seed)
+            bridge.append(run)
+            s = run.stats
+            print(
+                f"  {p.object:<14} seed {p.reset_seed:>10}: env {record.outcome:<8} bridge "
+                f"{run.outcome:<8} ({s.cycles} cycles, {s.overruns} overruns)"
+            )
+        faults = session.bridge.safe.faults
+    bridge_s = time.perf_counter() - start
+    env_ok = np.array([r.is_success for r in records])
+    bridge_ok = np.array([r.is_success for r in bridge])
+    n = len(plan)
+    lo, hi = wilson_interval(int(env_ok.sum()), n)
+    blo, bhi = wilson_interval(int(bridge_ok.sum()), n)
+    rate = bridge_ok.mean()
+    print(
+        f"env    {env_ok.sum()}/{n} = {100 * env_ok.mean():.1f} % ({100 * lo:.1f}-{100 * hi:.1f})"
+        f" in {env_s:.0f} s"
+    )
+    print(
+        f"bridge {bridge_ok.sum()}/{n} = {100 * rate:.1f} % ({100 * blo:.1f}-{100 * bhi:.1f})"
+        f" in {bridge_s:.0f} s; faults {faults!r}"
+    )
+    both, only_env = int(np.sum(env_ok & bridge_ok)), int(np.sum(env_ok & ~bridge_ok))
+    only_bridge, neither = int(np.sum(~env_ok & bridge_ok)), int(np.sum(~env_ok & ~bridge_ok))
+    print(f"paired: both {both}, env only {only_env}, bridge only {only_bridge}, neither {neither}")
+    inside = lo <= rate <= hi
+    print(f"bridge rate inside the env's 95 % interval: {'yes' if inside else 'NO'}")
 
 
 if __name__ == "__main__":

@@ -1,81 +1,172 @@
-"""Grasp-environment agents (the shipped PPO policy, the scripted baselines) as bridge policies.
+"""Policies of the bridge: what one loop cycle hands a policy, the scripted grasp, and the grasp
+environment's agents (the shipped PPO policy, the scripted baselines) behind the observation
+contract.
+
+A bridge policy is a callable ``policy(observation) -> joint targets (rad, thumb, mrl, index)``
+of a :class:`BridgeObservation`; a policy *loader* is a callable ``loader(context) -> policy``
+of a :class:`PolicyContext` (what a policy may know of its session: the hand, the loop rate,
+the observation contract, the env behind a simulated hand). Loaders are named on the command
+line (:data:`NAMED_POLICIES`: ``scripted``, ``rule_based``, ``close_at_goal``, ``shipped``) or
+imported from ``module:function`` (:func:`resolve_policy_loader`).
 
 An agent of :class:`~prosthesis_grasp.envs.MiaGraspEnv` has SB3's ``predict(obs) -> (action,
-None)``: it reads a dict observation (``points`` (N, 5) fused cloud in the hand frame, m;
-``proprio`` motor positions and speeds normalised to [-1, 1]; ``task`` approach phase, time to
-the approach's goal (s) and the EMG trigger state one-hot) and returns normalised motor
-velocities (fractions of each motor's top speed, rad/s). :class:`AgentPolicy` builds that
-observation from a :class:`~prosthesis_grasp.hardware.session.BridgeSession` each cycle and
-integrates the velocities to joint targets (rad), as the environment's motor model does.
-
-The bridge has no approach trajectory: the phase is 1 once the session's reach test has seen
-the object around the grasp point (0 before), and the time to goal is the time left in the
-object's hand-over (:meth:`~prosthesis_grasp.hardware.session.BridgeSession.time_to_goal`).
-
-Named policies (``bridge --policy NAME``): ``scripted`` (the session's
-:class:`~prosthesis_grasp.hardware.session.ScriptedGraspPolicy`), ``rule_based``,
-``close_at_goal`` (:mod:`prosthesis_grasp.policies.baselines`) and ``shipped``
-(:func:`prosthesis_grasp.policies.loading.load_policy`, when a policy has been shipped).
+None)`` on the env's dict observation and returns normalised motor velocities.
+:class:`AgentPolicy` builds that observation through the agent's
+:class:`~prosthesis_grasp.envs.contract.ObservationContract` (the env's own definition of the
+keys, point counts, labels and normalisation) and integrates the velocities over the contract's
+control period to joint targets, as the env's motor model does.
 """
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_choice
-from prosthesis_grasp.errors import ConfigError, DataFormatError
-from prosthesis_grasp.hardware.transmission import speed_units_to_rad_s
+from prosthesis_grasp.errors import ConfigError
 
 if TYPE_CHECKING:
     import gymnasium as gym
 
+    from prosthesis_grasp.emg import TriggerState
+    from prosthesis_grasp.envs.contract import ObservationContract
     from prosthesis_grasp.hands import HandSpec
-    from prosthesis_grasp.hardware.session import BridgeSession, Policy
 
 __all__ = [
+    "DEFAULT_POLICY",
     "NAMED_POLICIES",
     "AgentPolicy",
+    "BridgeObservation",
     "EnvFacts",
-    "fit_cloud",
+    "Policy",
+    "PolicyContext",
+    "PolicyLoader",
+    "ScriptedGraspPolicy",
     "load_baseline_policy",
     "load_rule_based_policy",
+    "load_scripted_policy",
     "load_shipped_policy",
+    "policy_env_kwargs",
+    "resolve_policy_loader",
 ]
 
+#: The loader used when ``--policy`` is not given.
+DEFAULT_POLICY = "scripted"
 
-def fit_cloud(cloud: NDArray[np.float32], n_observed: int, n_imagined: int) -> NDArray[np.float32]:
-    """Resample a fused one-hot cloud to ``n_observed`` observed then ``n_imagined`` imagined
-    rows (evenly spaced picks, repeated when there are fewer), the layout an agent was trained
-    on. Rows are (x, y, z in m, observed flag, imagined flag); a kind with no rows at all (the
-    camera saw nothing) becomes the environment's padding, zero rows with both flags 0.
 
-    Raises:
-        ConfigError: the cloud is not (N, 5).
+@dataclass(frozen=True)
+class BridgeObservation:
+    """What one loop cycle hands the policy.
+
+    Attributes:
+        cloud: the fused one-hot cloud (N, 5) float32 in the hand frame, m (x, y, z, observed,
+            imagined).
+        positions_rad: measured motor angles, rad (thumb, mrl, index; signed index; zeros
+            before the hand's first status frame).
+        speeds_rad_s: measured motor speeds, rad/s.
+        time_s: time since the approach began, s.
+        goal_time_s: time at which the approach reaches its goal, s (the simulated user's
+            trajectory; on a real hand the moment the object was first seen in reach).
+        trigger_state: the EMG trigger's state.
+        in_reach: whether the object is within reach in this cycle's cloud.
     """
-    if cloud.ndim != 2 or cloud.shape[1] != 5:
-        raise ConfigError(f"a fused one-hot cloud has shape (N, 5); got {cloud.shape}")
-    parts = []
-    for column, count in ((3, n_observed), (4, n_imagined)):
-        rows = cloud[cloud[:, column] > 0.5]
-        if count == 0:
-            continue
-        if len(rows) == 0:  # the environment's padding: zero rows with both labels 0
-            parts.append(np.zeros((count, 5), np.float32))
-            continue
-        picks = np.floor(np.arange(count) * (len(rows) / count)).astype(np.intp)
-        parts.append(rows[picks])
-    return np.concatenate(parts).astype(np.float32, copy=False)
+
+    cloud: NDArray[np.float32]
+    positions_rad: NDArray[np.float64]
+    speeds_rad_s: NDArray[np.float64]
+    time_s: float
+    goal_time_s: float
+    trigger_state: TriggerState
+    in_reach: bool
+
+
+#: A policy: one cycle's observation -> joint targets, rad (thumb, mrl, index).
+Policy = Callable[[BridgeObservation], NDArray[np.float64]]
+
+
+@dataclass(frozen=True)
+class PolicyContext:
+    """What a policy loader may read of its session.
+
+    Attributes:
+        spec: the hand.
+        rate_hz: the loop rate, Hz.
+        grasp_point_hand: the grasp point in the hand frame, m (the reach test's centre).
+        reach_radius_m: reach radius around it, m.
+        reach_points: observed points in reach needed to count the object as in reach.
+        contract: the observation the session's perception builds (point counts, control
+            rate), or ``None`` when the policy brings its own.
+        env: the env behind a simulated hand (its spec, rate and spaces), else ``None``.
+    """
+
+    spec: HandSpec
+    rate_hz: float
+    grasp_point_hand: NDArray[np.float64]
+    reach_radius_m: float
+    reach_points: int
+    contract: ObservationContract | None = None
+    env: Any = None
+
+
+#: A policy loader: the session's context -> a policy.
+PolicyLoader = Callable[[PolicyContext], Policy]
+
+
+def in_reach(
+    cloud: NDArray[np.float32], centre: NDArray[np.float64], radius_m: float, points: int
+) -> bool:
+    """Whether at least ``points`` observed rows of ``cloud`` lie within ``radius_m`` (m) of
+    ``centre`` (hand frame, m)."""
+    observed = cloud[:, 3] > 0.5  # one-hot label: column 3 marks observed rows
+    d2 = np.sum((cloud[:, :3] - centre) ** 2, axis=1)
+    return int(np.count_nonzero(observed & (d2 < radius_m**2))) >= points
+
+
+class ScriptedGraspPolicy:
+    """Close the cylindrical preset at the approach's goal once the object has been seen within
+    reach in the cloud; open before.
+
+    The wrist depth camera sees nothing nearer than its minimum range (0.1 m for the
+    PicoFlexx, seed 004 Table 4.2), so an object in the grasp is out of its view: the policy
+    latches the sighting.
+
+    Attributes:
+        seen: whether the object has been seen in reach (latched until :meth:`reset`).
+    """
+
+    def __init__(self) -> None:
+        from prosthesis_grasp.hardware.presets import preset_units
+        from prosthesis_grasp.hardware.transmission import units_to_rad
+
+        self.closed = units_to_rad(preset_units("cylindrical"))
+        self.seen = False
+
+    def reset(self) -> None:
+        """Forget the sighting (a new approach)."""
+        self.seen = False
+
+    def __call__(self, obs: BridgeObservation) -> NDArray[np.float64]:
+        """Joint targets, rad: the cylindrical preset once seen in reach and at the goal, the
+        open pose otherwise."""
+        self.seen = self.seen or obs.in_reach
+        at_goal = obs.time_s >= obs.goal_time_s
+        return self.closed.copy() if self.seen and at_goal else np.zeros(3)
+
+
+def load_scripted_policy(context: PolicyContext) -> Policy:
+    """The default policy loader: a :class:`ScriptedGraspPolicy`."""
+    return ScriptedGraspPolicy()
 
 
 @dataclass(frozen=True)
 class EnvFacts:
-    """What an agent reads from its environment at construction (a stand-in for the env).
+    """What an agent reads from its environment at construction, from an observation contract
+    (a stand-in for the env on a real hand).
 
     Attributes:
         spec_hand: the hand.
@@ -95,97 +186,86 @@ class EnvFacts:
         return self
 
     @classmethod
-    def for_session(cls, session: BridgeSession, n_observed: int, n_imagined: int) -> EnvFacts:
-        """The facts of a session: its hand and rate, three motor actions, and a cloud of
-        ``n_observed + n_imagined`` points."""
+    def for_contract(cls, spec: HandSpec, contract: ObservationContract) -> EnvFacts:
+        """The facts of a contract: its control period and spaces, one velocity per motor."""
         from gymnasium import spaces
 
-        from prosthesis_grasp.emg import TriggerState
-
-        n = len(session.plant.spec.motors)
-        obs = spaces.Dict(
-            {
-                "points": spaces.Box(-np.inf, np.inf, (n_observed + n_imagined, 5), np.float32),
-                "proprio": spaces.Box(-1.0, 1.0, (2 * n,), np.float32),
-                "task": spaces.Box(-np.inf, np.inf, (2 + len(TriggerState),), np.float32),
-            }
-        )
+        n = len(spec.motors)
         return cls(
-            session.plant.spec,
-            1.0 / session.config.rate_hz,
+            spec,
+            1.0 / contract.control_hz,
             spaces.Box(-1.0, 1.0, (n,), np.float32),
-            obs,
+            contract.space(),
         )
 
 
 class AgentPolicy:
-    """A ``predict``-style agent as a bridge policy ``(cloud, positions_rad) -> targets``.
+    """A ``predict``-style agent as a bridge policy, its observation built by its contract.
+
+    The agent's actions are motor velocities (fractions of each motor's top speed); they are
+    integrated over the loop's period, so a loop faster than the contract's control rate moves
+    the motors at the same speeds in finer steps.
 
     Args:
         agent: an object with ``predict(obs, deterministic=True) -> (action, state)``.
-        session: the bridge session it runs in (trigger state, reach test, hand speeds).
-        n_observed: observed points the agent expects.
-        n_imagined: imagined points the agent expects.
+        spec: the hand (motor ranges and top speeds for the integration).
+        contract: the agent's observation contract.
+        rate_hz: the loop rate, Hz (default: the contract's control rate).
 
     Attributes:
         setpoints: the integrated motor targets, rad (``None`` before the first call).
     """
 
     def __init__(
-        self, agent: Any, session: BridgeSession, n_observed: int, n_imagined: int
+        self,
+        agent: Any,
+        spec: HandSpec,
+        contract: ObservationContract,
+        rate_hz: float | None = None,
     ) -> None:
         self.agent = agent
-        self.session = session
-        self.n_observed, self.n_imagined = n_observed, n_imagined
-        spec = session.plant.spec
+        self.contract = contract
         self._low = np.array([m.range[0] for m in spec.motors])
         self._high = np.array([m.range[1] for m in spec.motors])
         self._speed = np.array([m.max_speed for m in spec.motors])  # rad/s
-        self._dt = 1.0 / session.config.rate_hz
+        self._dt = 1.0 / (contract.control_hz if rate_hz is None else rate_hz)
         self.setpoints: NDArray[np.float64] | None = None
 
-    def observation(
-        self, cloud: NDArray[np.float32], positions_rad: NDArray[np.float64]
-    ) -> dict[str, NDArray[np.float32]]:
-        """The environment-style observation of this cycle."""
-        from prosthesis_grasp.emg import TriggerState
+    def reset(self) -> None:
+        """Forget the set-points (a new approach starts from the measured pose)."""
+        self.setpoints = None
 
-        session = self.session
-        state = session.client.state()
-        speeds = np.nan_to_num(state.speeds)
-        units = np.nan_to_num(state.positions)
-        omega = speed_units_to_rad_s(speeds, units)
-        q = np.asarray(positions_rad, float)
-        proprio = np.concatenate(
-            [2.0 * (q - self._low) / (self._high - self._low) - 1.0, omega / self._speed]
-        )
-        seen = session.in_reach_at is not None or session.reach.in_reach(cloud)
-        onehot = np.zeros(len(TriggerState))
-        onehot[int(session.trigger.state)] = 1.0
-        task = np.concatenate([[1.0 if seen else 0.0, session.time_to_goal()], onehot])
+    def observation(self, obs: BridgeObservation) -> dict[str, NDArray[np.float32]]:
+        """The env observation of this cycle, as the contract defines it."""
+        c = self.contract
         return {
-            "points": fit_cloud(cloud, self.n_observed, self.n_imagined),
-            "proprio": np.clip(proprio, -1.0, 1.0).astype(np.float32),
-            "task": task.astype(np.float32),
+            "points": c.fit_points(obs.cloud),
+            "proprio": c.proprio(obs.positions_rad, obs.speeds_rad_s),
+            "task": c.task(obs.time_s, obs.goal_time_s, obs.trigger_state),
         }
 
-    def __call__(
-        self, cloud: NDArray[np.float32], positions_rad: NDArray[np.float64]
-    ) -> NDArray[np.float64]:
-        """Joint targets, rad: the set-points moved by the agent's velocities for one period."""
-        obs = self.observation(cloud, positions_rad)
-        action, _ = self.agent.predict(obs, deterministic=True)
+    def __call__(self, obs: BridgeObservation) -> NDArray[np.float64]:
+        """Joint targets, rad: the set-points moved by the agent's velocities for one control
+        period."""
+        action, _ = self.agent.predict(self.observation(obs), deterministic=True)
         velocity = np.clip(np.asarray(action, float).reshape(-1)[: len(self._low)], -1.0, 1.0)
         if self.setpoints is None:
-            self.setpoints = np.clip(np.asarray(positions_rad, float), self._low, self._high)
+            self.setpoints = np.clip(np.asarray(obs.positions_rad, float), self._low, self._high)
         self.setpoints = np.clip(
             self.setpoints + velocity * self._speed * self._dt, self._low, self._high
         )
         return self.setpoints.copy()
 
 
-def load_baseline_policy(session: BridgeSession, name: str) -> Policy:
-    """A scripted baseline (``rule_based``, ``close_at_goal``) as a bridge policy.
+def _context_contract(context: PolicyContext, who: str) -> ObservationContract:
+    if context.contract is None:
+        raise ConfigError(f"the {who} policy needs the session's observation contract; got none")
+    return context.contract
+
+
+def load_baseline_policy(context: PolicyContext, name: str) -> Policy:
+    """A scripted baseline (``rule_based``, ``close_at_goal``) as a bridge policy: built on the
+    simulated hand's env when there is one, else on the session's contract.
 
     Raises:
         UnknownNameError: not one of those baselines.
@@ -193,28 +273,29 @@ def load_baseline_policy(session: BridgeSession, name: str) -> Policy:
     from prosthesis_grasp.policies.baselines import BASELINES
 
     check_choice("bridge baseline", name, ("rule_based", "close_at_goal"))
-    cfg = session.config
-    facts = EnvFacts.for_session(session, cfg.n_observed, cfg.n_imagined)
+    contract = _context_contract(context, name)
+    env = context.env if context.env is not None else EnvFacts.for_contract(context.spec, contract)
     # The baselines are typed for a gymnasium env but read only what EnvFacts holds.
-    agent = BASELINES[name](cast("gym.Env[Any, Any]", facts))
-    return AgentPolicy(agent, session, cfg.n_observed, cfg.n_imagined)
+    agent = BASELINES[name](cast("gym.Env[Any, Any]", env))
+    return AgentPolicy(agent, context.spec, contract, context.rate_hz)
 
 
-def load_rule_based_policy(session: BridgeSession) -> Policy:
+def load_rule_based_policy(context: PolicyContext) -> Policy:
     """:class:`~prosthesis_grasp.policies.baselines.RuleBasedBaseline` as a bridge policy."""
-    return load_baseline_policy(session, "rule_based")
+    return load_baseline_policy(context, "rule_based")
 
 
-def _close_at_goal(session: BridgeSession) -> Policy:
-    return load_baseline_policy(session, "close_at_goal")
+def _close_at_goal(context: PolicyContext) -> Policy:
+    return load_baseline_policy(context, "close_at_goal")
 
 
-def load_shipped_policy(session: BridgeSession) -> Policy:
-    """The shipped PPO policy as a bridge policy, its cloud sized to its observation space.
+def load_shipped_policy(context: PolicyContext) -> Policy:
+    """The shipped PPO policy as a bridge policy, its observation built by its own contract.
 
     Raises:
         PolicyNotFoundError: no policy has been shipped.
-        ConfigError: the policy's observations or actions do not fit the bridge.
+        ObservationMismatchError: the session's perception does not build the observation the
+            policy's contract names.
     """
     import torch
 
@@ -226,57 +307,52 @@ def load_shipped_policy(session: BridgeSession) -> Policy:
     # thread in bench/policy.py).
     torch.set_num_threads(1)
     loaded = load_policy()
-    space = loaded.model.observation_space
-    try:
-        n_points = int(space["points"].shape[0])
-        n_actions = int(loaded.model.action_space.shape[0])
-    except (KeyError, TypeError, AttributeError, IndexError) as exc:
-        raise ConfigError(
-            f"the shipped policy {loaded.name!r} has no (N, 5) 'points' observation: {exc}"
-        ) from exc
-    n_motors = len(session.plant.spec.motors)
-    if n_actions < n_motors:
-        raise ConfigError(
-            f"the shipped policy {loaded.name!r} has {n_actions} actions; the bridge needs at "
-            f"least {n_motors} motor velocities"
-        )
-    n_imagined = _trained_n_imagined(loaded.config_file)
-    if not 0 <= n_imagined < n_points:
-        raise ConfigError(
-            f"the shipped policy {loaded.name!r} sees {n_points} points, but its config names "
-            f"n_imagined {n_imagined}; expected 0 <= n_imagined < {n_points}"
-        )
-    return AgentPolicy(loaded, session, n_points - n_imagined, n_imagined)
+    contract = loaded.contract
+    if context.contract is not None:
+        context.contract.require_compatible(contract, f"the shipped policy {loaded.name!r}")
+    return AgentPolicy(loaded, context.spec, contract, context.rate_hz)
 
 
-def _trained_n_imagined(config_file: Path | None) -> int:
-    """The imagined points of the training env: its config's ``env_kwargs.n_imagined``, else
-    the env's default (96, :class:`~prosthesis_grasp.envs.MiaGraspEnv`)."""
-    default = 96
-    if config_file is None:
-        return default
-    import yaml
+def policy_env_kwargs(name: str) -> dict[str, Any]:
+    """The env keyword arguments a named trained policy was trained on (``shipped``: its
+    config's ``env_kwargs``); none for the scripted policies, which fit any env."""
+    if name != "shipped":
+        return {}
+    from prosthesis_grasp.policies.loading import load_policy
 
-    try:
-        data = yaml.safe_load(config_file.read_text(encoding="utf-8")) or {}
-    except (OSError, yaml.YAMLError) as exc:
-        raise DataFormatError(
-            f"cannot read the policy's config {str(config_file)!r}: {exc}"
-        ) from exc
-    kwargs = data.get("env_kwargs") or {} if isinstance(data, dict) else {}
-    return int(kwargs.get("n_imagined", default))
+    return dict(load_policy().config.env_kwargs)
 
 
-def _scripted(session: BridgeSession) -> Policy:
-    from prosthesis_grasp.hardware.session import load_scripted_policy
-
-    return load_scripted_policy(session)
-
-
-#: Policy loaders by name (``loader(session) -> policy``).
-NAMED_POLICIES: dict[str, Callable[[BridgeSession], Policy]] = {
-    "scripted": _scripted,
+#: Policy loaders by name (``loader(context) -> policy``).
+NAMED_POLICIES: dict[str, PolicyLoader] = {
+    "scripted": load_scripted_policy,
     "rule_based": load_rule_based_policy,
     "close_at_goal": _close_at_goal,
     "shipped": load_shipped_policy,
 }
+
+
+def resolve_policy_loader(name: str) -> PolicyLoader:
+    """Return the policy loader a name stands for: a named one (:data:`NAMED_POLICIES`) or one
+    imported from ``module:function``.
+
+    Raises:
+        ConfigError: neither a known name nor of that form, or the module or function cannot be
+            found, or it is not callable.
+    """
+    if name in NAMED_POLICIES:
+        return NAMED_POLICIES[name]
+    module_name, sep, attr = name.partition(":")
+    if not sep or not module_name or not attr:
+        raise ConfigError(
+            f"a policy is one of {sorted(NAMED_POLICIES)} or a loader named 'module:function'; "
+            f"got {name!r}"
+        )
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise ConfigError(f"cannot import policy module {module_name!r}: {exc}") from exc
+    loader = getattr(module, attr, None)
+    if not callable(loader):
+        raise ConfigError(f"module {module_name!r} has no callable {attr!r}")
+    return cast("PolicyLoader", loader)

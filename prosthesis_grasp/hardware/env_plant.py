@@ -117,6 +117,8 @@ class EnvHandPlant(HandPlant):
         self._servo_motor = np.array([MOTOR_NAMES.index(c.motor) for c in servos])
         self._nominal_force: dict[int, NDArray[np.float64]] = {}
         self._render: tuple[mujoco.MjModel, mujoco.MjData] | None = None
+        shape = self.env.action_space.shape
+        self._n_actions = int(shape[0]) if shape else 3
         self.outcome: dict[str, Any] | None = None
         self.steps = 0
         self._clear_commands()
@@ -251,7 +253,7 @@ class EnvHandPlant(HandPlant):
                 if self.outcome is not None:
                     return
                 action = self.action()
-                n_actions = int(np.prod(env.action_space.shape))
+                n_actions = self._n_actions
                 if n_actions > len(action):  # the wrist correction stays still
                     action = np.concatenate([action, np.zeros(n_actions - len(action))])
                 _, terminated, info = env.advance(action)

@@ -1,50 +1,65 @@
-"""A hardware-in-the-loop bridge session: the real-time loop camera -> perception -> policy ->
-trigger -> driver over CAN, the bridge, the serial link (a pty) and the simulated firmware
-driving the MuJoCo hand.
+"""A bridge session: the real-time loop camera -> perception -> policy -> trigger -> driver, over
+CAN and the Mia bridge, to a simulated or a real hand.
 
 Chain of one command: the loop's driver stage -> :class:`CanHandClient` -> CAN bus (python-can,
 ``virtual`` by default) -> :class:`CanBridge` (behind the safety layer) -> :class:`MiaSerialDriver`
--> pty -> :class:`SimulatedMiaFirmware` -> :class:`MujocoHandPlant`. The camera renders the wrist
-depth camera of the plant's scene; perception turns it into the fused cloud (hand frame, m).
+-> the serial port -> the hand's firmware. With ``hand="sim"`` the port is a pty whose far end
+is :class:`SimulatedMiaFirmware` serving an :class:`EnvHandPlant`: the grasp environment's own
+episode (scene, object, the simulated user's approach, judge), so a policy meets through the
+bridge the episodes the evaluation gives it. With ``hand="serial:PORT"`` the port is a real
+Mia's (a USB serial adapter, 115200 baud), and no simulation runs.
 
-A policy is a callable ``policy(cloud, positions_rad) -> joint targets (rad, thumb, mrl,
-index)``; a policy *loader* is a callable ``loader(session) -> policy``, named on the command line
-as ``scripted`` (the default, :class:`ScriptedGraspPolicy`), ``rule_based``, ``close_at_goal``,
-``shipped`` (:mod:`prosthesis_grasp.hardware.agents`) or ``module:function``
-(:func:`resolve_policy_loader`).
+Cameras: ``sim`` renders the env's wrist camera through the env's own perception pipeline (its
+points are the env's observation, bit for bit for the same state and draws); ``realsense``
+reads an Intel RealSense and ``replay:DIR`` plays recorded depth frames, both turned into the
+fused cloud by :mod:`~prosthesis_grasp.hardware.real_perception` at the measured motor angles.
+
+The policy's observation is built by the policy's observation contract
+(:class:`~prosthesis_grasp.envs.contract.ObservationContract`, through
+:class:`~prosthesis_grasp.hardware.agents.AgentPolicy`): the session's perception builds the
+contract of its env, and a policy whose contract differs is refused before anything moves.
 
 Loop rates: a session runs between :func:`rate_range`'s bounds. The lowest rate sends
 :data:`COMMANDS_PER_TIMEOUT` commands (and heartbeats) within the bridge's watchdog and heartbeat
 timeouts, so that one late command does not trip them; the highest is what the hand's serial link
 carries: each cycle can put one position command per motor on the 115200-baud line, beside the
 driver's keep-alive and stream switches every 500 ms (docs/MIA_HAND.md, "Serial protocol" and
-"Timing and control"). A run that trips the watchdog, loses the heartbeat or the hand, reads
-malformed frames or overruns more than ``max_overrun_fraction`` of its cycles has failed
-(:meth:`BridgeSession.failure`). Ctrl-C ends a run: the loop stops, the hand is stopped (the
-bridge holds every motor and latches) and the run's statistics are kept.
+"Timing and control"). The default rate is the contract's control rate (20 Hz for the env's
+default), the rate the policy was trained at.
 """
 
 from __future__ import annotations
 
 import collections
-import importlib
+import contextlib
 import itertools
 import logging
 import sys
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any, TypeGuard
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeGuard, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_choice, check_positive, check_range
-from prosthesis_grasp.errors import ConfigError, HardwareError, UnknownNameError
+from prosthesis_grasp.errors import ConfigError, HardwareError
+from prosthesis_grasp.hardware.agents import (
+    BridgeObservation,
+    Policy,
+    PolicyContext,
+    PolicyLoader,
+    in_reach,
+    load_scripted_policy,
+)
+from prosthesis_grasp.hardware.bus import open_endpoint
+from prosthesis_grasp.hardware.cameras import parse_camera_option
+from prosthesis_grasp.hardware.can_bridge import HEARTBEAT_TIMEOUT_S
 from prosthesis_grasp.hardware.driver import KEEPALIVE_PERIOD_S
-from prosthesis_grasp.hardware.mujoco_plant import TABLE_TOP_Z, MujocoHandPlant, MujocoPlantConfig
-from prosthesis_grasp.hardware.presets import preset_units
-from prosthesis_grasp.hardware.realtime import LoopStats, RealtimeLoop, Tick
+from prosthesis_grasp.hardware.realtime import Tick
 from prosthesis_grasp.hardware.safety import Fault
 from prosthesis_grasp.hardware.serial_protocol import (
     COMMAND_BYTES,
@@ -55,40 +70,30 @@ from prosthesis_grasp.hardware.serial_protocol import (
 from prosthesis_grasp.hardware.transmission import MOTOR_NAMES, units_to_rad
 from prosthesis_grasp.hardware.transport import MIA_BAUD_RATE
 
+if TYPE_CHECKING:
+    from prosthesis_grasp.envs import MiaGraspEnv
+
 logger = logging.getLogger(__name__)
 
 __all__ = [
-    "DEFAULT_POLICY",
-    "HANDOVER_START_M",
+    "EMG_MODES",
     "MAX_OVERRUN_FRACTION",
     "MAX_RATE_HZ",
-    "RUN_FAULTS",
     "BridgeSession",
-    "Observation",
-    "Policy",
-    "ScriptedGraspPolicy",
+    "EpisodeRun",
     "SessionConfig",
-    "load_scripted_policy",
     "match_deliveries",
-    "open_can_bus",
+    "parse_hand",
     "rate_range",
-    "resolve_policy_loader",
 ]
 
-#: A policy: (fused cloud float32 (N, 5) hand frame, motor angles rad (3,)) -> targets rad (3,).
-Policy = Callable[[NDArray[np.float32], NDArray[np.float64]], NDArray[np.float64]]
-#: The loader used when ``--policy`` is not given.
-DEFAULT_POLICY = "scripted"
-#: Normal strain (counts) above which a finger group counts as touching (2 N at the simulator's
-#: 50 counts/N).
+#: Normal strain (counts) above which a finger group counts as touching (2 N at the simulated
+#: hand's 50 counts/N).
 CONTACT_COUNTS = 100.0
 _channels = itertools.count()
 #: Levels of the delivery probe's MRL dither (:meth:`BridgeSession.probe_driver`): values repeat
-#: every 5 cycles (100 ms at 50 Hz), longer than any delivery.
+#: every 5 cycles, longer than any delivery.
 PROBE_LEVELS = 5
-#: Default start of the object's hand-over, world offset from its grasp position, m: 25 cm out
-#: along the palm normal (world +y), in the wrist camera's view (the simulator's choice).
-HANDOVER_START_M = (0.0, 0.25, 0.0)
 #: Commands (and heartbeats) a timeout must span at the lowest loop rate: one may be late or lost.
 COMMANDS_PER_TIMEOUT = 2
 #: Bytes per second of the hand's serial link: 115200 baud, 10 bits a byte (start, 8 data, stop;
@@ -102,9 +107,17 @@ KEEPALIVE_BYTES_PER_S = (1 + len(STREAM_CODES)) * COMMAND_BYTES / KEEPALIVE_PERI
 MAX_RATE_HZ = (SERIAL_BYTES_PER_S - KEEPALIVE_BYTES_PER_S) / (len(MOTOR_NAMES) * COMMAND_BYTES)
 #: Largest fraction of a run's cycles that may overrun their period before the run has failed.
 MAX_OVERRUN_FRACTION = 0.05
-#: Fault bits of the bridge's safety layer that make a run a failure (the stop and cancel
-#: latches are commands, clamping is the safety layer doing its work).
-RUN_FAULTS = Fault.WATCHDOG | Fault.HEARTBEAT_LOST | Fault.HAND_LOST | Fault.MALFORMED
+#: EMG trigger sources: the simulated user's EMG, or none (the trigger engaged throughout, as the
+#: env without EMG).
+EMG_MODES = ("simulated", "none")
+#: Time a real user's approach is taken to last until the object is seen in reach, s: the task
+#: vector's goal time before the sighting (a real approach has no clock). The middle of the
+#: simulated user's approaches: 0.8-2.0 s to the pre-grasp pose, then 0.5 s in
+#: (``TrajectoryConfig.duration_range``, ``insert_duration``).
+REAL_APPROACH_S = 1.9
+#: Longest an episode on the simulated hand may run past its approach's goal, s, before the
+#: session ends it (the env ends it by itself at the trajectory's end plus its hold).
+EPISODE_MARGIN_S = 10.0
 
 
 def rate_range(watchdog_timeout_s: float, heartbeat_timeout_s: float) -> tuple[float, float]:
@@ -115,30 +128,63 @@ def rate_range(watchdog_timeout_s: float, heartbeat_timeout_s: float) -> tuple[f
 
 
 @dataclass(frozen=True)
+class HandTarget:
+    """Where the bridge's serial driver goes: ``sim`` (a pty to the simulated firmware) or a
+    real hand's serial ``port``."""
+
+    kind: str
+    port: str | None = None
+
+
+def parse_hand(text: str) -> HandTarget:
+    """``sim`` or ``serial:PORT`` (``serial:/dev/ttyUSB0``, ``serial:COM3``).
+
+    Raises:
+        ConfigError: anything else, or ``serial:`` without a port.
+    """
+    if text == "sim":
+        return HandTarget("sim")
+    kind, sep, port = text.partition(":")
+    if kind == "serial" and sep:
+        if not port:
+            raise ConfigError("--hand serial:PORT needs the port, e.g. serial:/dev/ttyUSB0")
+        return HandTarget("serial", port)
+    raise ConfigError(
+        f"a hand is 'sim' (the simulated Mia) or 'serial:PORT' (a real Mia on a serial port, "
+        f"e.g. serial:/dev/ttyUSB0); got {text!r}"
+    )
+
+
+@dataclass(frozen=True)
 class SessionConfig:
     """Settings of a :class:`BridgeSession`.
 
     Attributes:
-        plant: the MuJoCo hand and its object (default: ``cylinder_03`` handed over into the
-            grasp from :data:`HANDOVER_START_M`, as a person would offer it).
+        hand: ``sim`` or ``serial:PORT`` (:func:`parse_hand`).
+        camera: ``sim``, ``realsense`` or ``replay:DIR``
+            (:func:`~prosthesis_grasp.hardware.cameras.parse_camera_option`); ``sim`` needs the
+            simulated hand (it renders its scene).
+        env_kwargs: keyword arguments of the grasp env (``prosthesis_grasp.make_env``) whose
+            episodes the simulated hand runs and whose observation contract the session's
+            perception builds (a real hand uses the contract only: point counts, control
+            rate). A trained policy needs its training env's (``bridge --policy shipped`` passes
+            them).
         can_interface: python-can interface (``virtual``, ``socketcan``, ``pcan``, ...).
         can_channel: bus channel; ``None``: a fresh channel name on ``virtual``, python-can's
             configured default on other interfaces.
-        rate_hz: loop rate, Hz, within :func:`rate_range` of the two timeouts (10-210 Hz with
-            the defaults).
+        rate_hz: loop rate, Hz, within :func:`rate_range` of the two timeouts; ``None``: the
+            contract's control rate (a policy acts at the rate it was trained at).
+        emg: ``simulated`` (the simulated user's EMG drives the trigger) or ``none`` (the
+            trigger engaged throughout, as the env without EMG).
         mode: EMG trigger autonomy, ``autonomous`` or ``confirm``.
-        seed: seed of every random draw (EMG signal and user, perception noise and sampling).
+        seed: seed of the session's own draws (EMG signal and user, real-camera perception).
         reach_radius_m: an object point nearer than this to the grasp point (hand frame) is in
-            reach, m (8 cm: the camera still sees the handed-over object 5-9 cm from its grasp
-            position and nothing nearer than its 0.1 m range).
+            reach, m.
         reach_points: observed points in reach needed to count the object as in reach.
         approach_start_s: loop time at which the user starts the approach (initiates), s.
-        n_observed: observed points of the cloud.
-        n_imagined: imagined hand points of the cloud.
         max_slew_units_per_s: the bridge's slew limits, motor units/s (``None``: the safety
             layer's defaults, the motors' full speed).
-        watchdog_timeout_s: the bridge's command watchdog, s (the safety layer's 0.2 s: ten
-            missed 50 Hz periods).
+        watchdog_timeout_s: the bridge's command watchdog, s (the safety layer's 0.2 s).
         heartbeat_timeout_s: the bridge's controller-heartbeat timeout, s (0.3 s: three missed
             heartbeats of the client's 0.1 s period).
         switch_interval_s: the interpreter's thread switch interval while the session runs, s
@@ -148,34 +194,40 @@ class SessionConfig:
             on each hop of a command (client -> bridge -> firmware).
         max_overrun_fraction: largest fraction of cycles that may overrun before a run has
             failed (:meth:`BridgeSession.failure`).
+        safe_state: what the bridge does on a fault: ``hold`` every motor or ``open`` the hand.
+        record: a new folder to record every loop cycle's depth frame in
+            (:class:`~prosthesis_grasp.hardware.cameras.DepthRecorder`; ``--camera
+            replay:DIR`` plays it back), or ``None``.
     """
 
-    plant: MujocoPlantConfig = field(
-        default_factory=lambda: MujocoPlantConfig(
-            placement="held", handover_start_m=HANDOVER_START_M
-        )
-    )
+    hand: str = "sim"
+    camera: str = "sim"
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     can_interface: str = "virtual"
     can_channel: str | None = None
-    rate_hz: float = 50.0
+    rate_hz: float | None = None
+    emg: str = "simulated"
     mode: str = "autonomous"
     seed: int = 0
     reach_radius_m: float = 0.08
     reach_points: int = 30
-    approach_start_s: float = 0.2
-    n_observed: int = 512
-    n_imagined: int = 96
+    approach_start_s: float = 0.0
     max_slew_units_per_s: tuple[float, float, float] | None = None
     watchdog_timeout_s: float = 0.2
-    heartbeat_timeout_s: float = 0.3
+    heartbeat_timeout_s: float = HEARTBEAT_TIMEOUT_S
     switch_interval_s: float | None = 0.0005
     max_overrun_fraction: float = MAX_OVERRUN_FRACTION
+    safe_state: str = "hold"
+    record: Path | None = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.plant, MujocoPlantConfig):
-            raise ConfigError(f"plant must be a MujocoPlantConfig; got {type(self.plant)!r}")
-        if self.plant.camera is None:
-            raise ConfigError("a bridge session needs the plant's wrist camera; got camera=None")
+        check_choice("safe_state", self.safe_state, ("hold", "open"))
+        hand, camera = parse_hand(self.hand), parse_camera_option(self.camera)
+        if camera.kind == "sim" and hand.kind != "sim":
+            raise ConfigError(
+                f"--camera sim renders the simulated scene and needs --hand sim; with --hand "
+                f"{self.hand} use --camera realsense or --camera replay:DIR"
+            )
         check_positive("watchdog_timeout_s", self.watchdog_timeout_s, unit="s")
         check_positive("heartbeat_timeout_s", self.heartbeat_timeout_s, unit="s")
         low, high = rate_range(self.watchdog_timeout_s, self.heartbeat_timeout_s)
@@ -186,14 +238,9 @@ class SessionConfig:
                 f"{high:g} Hz the serial link carries; timeouts must be at least "
                 f"{COMMANDS_PER_TIMEOUT / high:.3g} s"
             )
-        rate = float(self.rate_hz)
-        if not (np.isfinite(rate) and low <= rate <= high):
-            raise ConfigError(
-                f"rate_hz must lie in [{low:g}, {high:g}] Hz with a {self.watchdog_timeout_s:g} s "
-                f"watchdog and a {self.heartbeat_timeout_s:g} s heartbeat timeout (at least "
-                f"{COMMANDS_PER_TIMEOUT} commands per timeout; at most the position commands the "
-                f"{MIA_BAUD_RATE}-baud serial link carries); got {self.rate_hz!r} Hz"
-            )
+        if self.rate_hz is not None:
+            check_rate(self.rate_hz, self.watchdog_timeout_s, self.heartbeat_timeout_s)
+        check_choice("emg", self.emg, EMG_MODES)
         check_choice("autonomy mode", self.mode, ("autonomous", "confirm"))
         check_range("reach_radius_m", self.reach_radius_m, 0.01, 0.5, unit="m")
         if self.reach_points < 1:
@@ -204,252 +251,230 @@ class SessionConfig:
             check_range("switch_interval_s", self.switch_interval_s, 1e-5, 0.1, unit="s")
 
 
+def check_rate(rate_hz: float, watchdog_timeout_s: float, heartbeat_timeout_s: float) -> float:
+    """``rate_hz`` if it lies within :func:`rate_range` of the timeouts.
+
+    Raises:
+        ConfigError: outside it.
+    """
+    low, high = rate_range(watchdog_timeout_s, heartbeat_timeout_s)
+    rate = float(rate_hz)
+    if not (np.isfinite(rate) and low <= rate <= high):
+        raise ConfigError(
+            f"rate_hz must lie in [{low:g}, {high:g}] Hz with a {watchdog_timeout_s:g} s "
+            f"watchdog and a {heartbeat_timeout_s:g} s heartbeat timeout (at least "
+            f"{COMMANDS_PER_TIMEOUT} commands per timeout; at most the position commands the "
+            f"{MIA_BAUD_RATE}-baud serial link carries); got {rate_hz!r} Hz"
+        )
+    return rate
+
+
 @dataclass
-class Observation:
-    """What the perception stage hands on: the fused cloud (hand frame, m, float32), the
-    measured motor angles (rad; zeros before the first status frame), and whether the object is
-    within reach in the cloud."""
-
-    tick: Tick
-    cloud: NDArray[np.float32]
-    positions_rad: NDArray[np.float64]
-    in_reach: bool
-
-
-class ScriptedGraspPolicy:
-    """Close the cylindrical preset once the object has been seen within reach in the cloud
-    and the approach has reached its goal; open before.
-
-    The wrist depth camera sees nothing nearer than its minimum range (0.1 m for the
-    PicoFlexx, seed 004 Table 4.2), so an object in the grasp is out of its view: the policy
-    latches the sighting and closes at the approach's goal time, as the grasp environment's
-    baselines close when the approach reaches its goal.
-
-    Args:
-        grasp_point: the grasp point in the hand frame, m.
-        reach_radius_m: reach radius around it, m.
-        reach_points: observed points in reach needed.
-        time_to_goal: returns the time left until the approach's goal, s (default: always 0,
-            close as soon as the object is seen in reach).
+class EpisodeRun:
+    """One episode on the simulated hand through the bridge.
 
     Attributes:
-        seen: whether the object has been seen in reach (latched until :meth:`reset`).
+        object: the object's catalog name.
+        seed: the env's reset seed.
+        outcome: the env's outcome (``success``, ``push``, ``timeout``, ...); ``unfinished``
+            when the session ended the episode (:data:`EPISODE_MARGIN_S` past its goal) and
+            ``interrupted`` after Ctrl-C.
+        is_success: whether the env judged it a success.
+        info: the env's end info.
+        stats: the loop's statistics of the episode.
     """
 
-    def __init__(
-        self,
-        grasp_point: NDArray[np.float64],
-        reach_radius_m: float,
-        reach_points: int,
-        time_to_goal: Callable[[], float] | None = None,
-    ) -> None:
-        self.grasp_point = np.asarray(grasp_point, float)
-        self.reach_radius_m = reach_radius_m
-        self.reach_points = reach_points
-        self.time_to_goal = time_to_goal or (lambda: 0.0)
-        self.closed = units_to_rad(preset_units("cylindrical"))
-        self.seen = False
-
-    def reset(self) -> None:
-        """Forget the sighting (a new approach)."""
-        self.seen = False
-
-    def in_reach(self, cloud: NDArray[np.float32]) -> bool:
-        """Whether at least ``reach_points`` observed points lie within the reach radius."""
-        observed = cloud[:, 3] > 0.5  # one-hot label: column 3 marks observed rows
-        d2 = np.sum((cloud[:, :3] - self.grasp_point) ** 2, axis=1)
-        return int(np.count_nonzero(observed & (d2 < self.reach_radius_m**2))) >= self.reach_points
-
-    def __call__(
-        self, cloud: NDArray[np.float32], positions_rad: NDArray[np.float64]
-    ) -> NDArray[np.float64]:
-        """Joint targets, rad: the cylindrical preset once seen in reach and at the goal, the
-        open pose otherwise."""
-        self.seen = self.seen or self.in_reach(cloud)
-        return self.closed.copy() if self.seen and self.time_to_goal() <= 0.0 else np.zeros(3)
-
-
-def load_scripted_policy(session: BridgeSession) -> Policy:
-    """The default policy loader: a :class:`ScriptedGraspPolicy` on the session's plant."""
-    cfg = session.config
-    return ScriptedGraspPolicy(
-        session.plant.grasp_point_hand, cfg.reach_radius_m, cfg.reach_points, session.time_to_goal
-    )
-
-
-def resolve_policy_loader(name: str) -> Callable[[BridgeSession], Policy]:
-    """Return the policy loader a name stands for: a named one (``scripted``, ``rule_based``,
-    ``close_at_goal``, ``shipped``; :data:`~prosthesis_grasp.hardware.agents.NAMED_POLICIES`) or
-    one imported from ``module:function``.
-
-    Raises:
-        ConfigError: neither a known name nor of that form, or the module or function cannot be
-            found, or it is not callable.
-    """
-    from prosthesis_grasp.hardware.agents import NAMED_POLICIES
-
-    if name in NAMED_POLICIES:
-        return NAMED_POLICIES[name]
-    module_name, sep, attr = name.partition(":")
-    if not sep or not module_name or not attr:
-        raise ConfigError(
-            f"a policy is one of {sorted(NAMED_POLICIES)} or a loader named 'module:function'; "
-            f"got {name!r}"
-        )
-    try:
-        module = importlib.import_module(module_name)
-    except ImportError as exc:
-        raise ConfigError(f"cannot import policy module {module_name!r}: {exc}") from exc
-    loader = getattr(module, attr, None)
-    if not callable(loader):
-        raise ConfigError(f"module {module_name!r} has no callable {attr!r}")
-    return loader
-
-
-def open_can_bus(interface: str, channel: str | None) -> Any:
-    """Open a python-can bus.
-
-    Raises:
-        UnknownNameError: python-can has no such interface (the message lists those it has).
-        HardwareError: the interface cannot open the channel (no such channel, the channel is
-            down, the adapter's driver is missing); the message says how to check.
-    """
-    import can
-
-    try:
-        return can.Bus(interface=interface, channel=channel)
-    except can.CanInterfaceNotImplementedError as exc:
-        if interface not in can.VALID_INTERFACES:
-            raise UnknownNameError(
-                f"unknown python-can interface {interface!r}; python-can accepts: "
-                f"{', '.join(sorted(can.VALID_INTERFACES))}"
-            ) from exc
-        raise HardwareError(
-            f"python-can interface {interface!r} is not usable here: {exc}"
-        ) from exc
-    except (OSError, can.CanError) as exc:
-        if interface == "socketcan":
-            name = channel or "can0"
-            hint = (
-                f"check it with `ip link show {name}` (it must exist and be UP; errno 97 means "
-                f"this kernel has no SocketCAN: `sudo modprobe can_raw`)"
-            )
-        else:
-            hint = "check that the adapter is connected and its driver installed"
-        raise HardwareError(
-            f"CAN channel {channel!r} of interface {interface!r} is not available ({exc}); "
-            f"{hint}; `--can virtual` needs no hardware"
-        ) from exc
+    object: str
+    seed: int | None
+    outcome: str
+    is_success: bool
+    info: dict[str, Any]
+    stats: Any
 
 
 class BridgeSession:
-    """Everything of one hardware-in-the-loop run, wired and started; :meth:`close` stops it.
+    """Everything of one bridge run, wired and started; :meth:`close` stops it.
 
     Args:
         config: the settings.
-        policy_loader: ``loader(session) -> policy`` (default :func:`load_scripted_policy`).
+        policy_loader: ``loader(context) -> policy`` (default: the scripted grasp).
 
     Attributes:
-        plant, firmware, driver, bridge, client: the chain (module docstring).
-        pipeline: the perception pipeline on the plant's model.
-        trigger: the EMG trigger with its simulated source.
-        delivery: (client send time, firmware receive time) of each probed command, s.
+        env: the grasp env (the simulated hand's episodes; the contract's source).
+        contract: the observation the session's perception builds.
+        plant, firmware: the simulated hand (``None`` with a real hand).
+        driver, bridge, client: the chain (module docstring).
+        camera_source: the depth camera's kind and folder.
+        trigger: the EMG trigger with its simulated source (``None`` with ``emg="none"``).
+        policy: the running policy.
     """
 
     def __init__(
-        self,
-        config: SessionConfig | None = None,
-        policy_loader: Callable[[BridgeSession], Policy] | None = None,
+        self, config: SessionConfig | None = None, policy_loader: PolicyLoader | None = None
     ) -> None:
-        from prosthesis_grasp.emg import EmgTrigger, SimulatedSource, TriggerConfig, UserConfig
+        import prosthesis_grasp
         from prosthesis_grasp.hardware.can_bridge import CanBridge, CanHandClient
         from prosthesis_grasp.hardware.driver import MiaSerialDriver
         from prosthesis_grasp.hardware.safety import SafetyConfig
-        from prosthesis_grasp.hardware.sim_hand import SimulatedMiaFirmware
-        from prosthesis_grasp.hardware.transport import SerialTransport, open_pty_pair
-        from prosthesis_grasp.perception import PerceptionConfig, PerceptionPipeline
-        from prosthesis_grasp.perception.camera import camera_preset
+        from prosthesis_grasp.hardware.transport import SerialTransport
 
         self.config = cfg = config or SessionConfig()
+        self.hand_target = parse_hand(cfg.hand)
+        self.camera_source = parse_camera_option(cfg.camera)
         self._closers: list[Callable[[], None]] = []
         self._started = False
+        self.plant: Any = None
+        self.firmware: Any = None
+        self._probe: list[tuple[float, int]] = []
+        self._begin_run_state()
         try:
             # The buses first: a wrong interface or channel fails before the scene is built.
             channel = cfg.can_channel
             if channel is None and cfg.can_interface == "virtual":
                 channel = f"bridge-{next(_channels)}"
-            self._bus_bridge = open_can_bus(cfg.can_interface, channel)
+            # One python-can handle for the channel, shared by the bridge's and the client's
+            # endpoints (adapters such as PCAN and Kvaser open a channel once per process).
+            self.channel = channel
+            self._bus_bridge = open_endpoint(cfg.can_interface, channel, "bridge")
             self._closers.append(self._bus_bridge.shutdown)
-            self._bus_client = open_can_bus(cfg.can_interface, channel)
+            self._bus_client = open_endpoint(cfg.can_interface, channel, "client")
             self._closers.append(self._bus_client.shutdown)
-            self.plant = MujocoHandPlant(cfg.plant)
-            master, path = open_pty_pair()
-            self.firmware = SimulatedMiaFirmware(self.plant, master, clock=time.monotonic)
-            # Room for a minute of commands at 50 Hz and more (the delivery probe reads it).
-            self.firmware.log = collections.deque(maxlen=1 << 17)
-            self._closers.append(self.firmware.close)
-            self.driver = MiaSerialDriver(SerialTransport(path))
-            self._closers.append(self.driver.close)
+            env = prosthesis_grasp.make_env("mia_grasp", **dict(cfg.env_kwargs)).unwrapped
+            self.env = cast("MiaGraspEnv", env)
+            self._closers.append(self.env.close)
+            self.contract = self.env.contract
+            self.rate_hz = check_rate(
+                cfg.rate_hz if cfg.rate_hz is not None else self.contract.control_hz,
+                cfg.watchdog_timeout_s,
+                cfg.heartbeat_timeout_s,
+            )
+            self.spec = self.env.spec_hand
+            if self.hand_target.kind == "sim":
+                transport_path = self._start_simulated_hand()
+            else:
+                transport_path = str(self.hand_target.port)
+            self.driver = MiaSerialDriver(SerialTransport(transport_path))
+            self._closers.insert(0, self.driver.close)
             limits: dict[str, Any] = {"watchdog_timeout_s": cfg.watchdog_timeout_s}
             if cfg.max_slew_units_per_s is not None:
                 limits["max_slew_units_per_s"] = cfg.max_slew_units_per_s
-            safety = SafetyConfig(heartbeat_timeout_s=cfg.heartbeat_timeout_s, **limits)
+            safety = SafetyConfig(
+                heartbeat_timeout_s=cfg.heartbeat_timeout_s, safe_state=cfg.safe_state, **limits
+            )
             self.bridge = CanBridge(self._bus_bridge, self.driver, safety=safety)
             self.client = CanHandClient(self._bus_client)
-            camera = camera_preset(str(cfg.plant.camera))
-            self.pipeline = PerceptionPipeline(
-                self.plant.model,
-                str(self.plant.camera_name),
-                PerceptionConfig(
-                    camera=camera,
-                    see_hand=False,  # the cloud's observed part holds the scene only
-                    table_height=TABLE_TOP_Z,
-                    n_observed=cfg.n_observed,
-                    n_imagined=cfg.n_imagined,
-                ),
-                hand_bodies=self.plant.hand_bodies,
-            )
-            self._closers.append(self.pipeline.close)
             rng = np.random.default_rng(cfg.seed)
-            cal_rng, emg_rng, self._perception_rng = rng.spawn(3)
-            source = SimulatedSource(user=UserConfig(autonomy=cfg.mode))
-            trigger_config = TriggerConfig.for_rate(source.fs_hz, mode=cfg.mode)
-            self.trigger = EmgTrigger(
-                trigger_config, source.calibrate(trigger_config, cal_rng), source
+            self._trigger_rng, self._perception_rng = rng.spawn(2)
+            self._open_camera()
+            self.trigger = self._make_trigger() if cfg.emg == "simulated" else None
+            site = self.spec.grasp_site.pose
+            #: The reach test's centre: 3 cm out of the palm along the grasp site's approach
+            #: axis, where a grasped object's surface lies.
+            self.grasp_point_hand = site.pos + site.rotation[:, 2] * 0.03
+            self.context = PolicyContext(
+                spec=self.spec,
+                rate_hz=self.rate_hz,
+                grasp_point_hand=self.grasp_point_hand,
+                reach_radius_m=cfg.reach_radius_m,
+                reach_points=cfg.reach_points,
+                contract=self.contract,
+                env=self.env if self.plant is not None else None,
             )
-            self.trigger.reset(emg_rng)
-            self.pipeline.reset(self._perception_rng)
-            #: The reach test on the cloud (the scripted policy's, whatever policy runs).
-            self.reach = ScriptedGraspPolicy(
-                self.plant.grasp_point_hand, cfg.reach_radius_m, cfg.reach_points
-            )
-            self.policy = (policy_loader or load_scripted_policy)(self)
+            self.policy: Policy = (policy_loader or load_scripted_policy)(self.context)
+            if self.plant is not None:
+                # The first episode and one dry cycle before the bridge's threads run: the first
+                # scene compile, render and network call of a process hold the interpreter for
+                # longer than the bridge's heartbeat timeout allows.
+                self.plant.begin_episode(seed=cfg.seed)
+                self._dry_cycle()
         except BaseException:
             self.close()
             raise
-        self.delivery: list[tuple[float, float]] = []
-        self._probe: list[tuple[float, int]] = []
-        self._notified: set[str] = set()
-        #: Loop times (s) at which the object was first in reach and the grasp first closed.
-        self.in_reach_at: float | None = None
-        self.grasp_closed_at: float | None = None
-        #: Plant (physics) time at which the grasp first closed, s.
-        self.grasp_closed_plant_s: float | None = None
         #: Whether :meth:`stop_hand` confirmed the stop after an interrupted run (``None``: no
         #: run was interrupted).
         self.hand_stopped: bool | None = None
 
+    # ------------------------------------------------------------------ set-up
+
+    def _start_simulated_hand(self) -> str:
+        """The env plant and the simulated firmware on the far end of a pty; the pty's path."""
+        from prosthesis_grasp.hardware.env_plant import EnvHandPlant
+        from prosthesis_grasp.hardware.sim_hand import SimulatedMiaFirmware
+        from prosthesis_grasp.hardware.transport import open_pty_pair
+
+        self.plant = EnvHandPlant(self.env)
+        master, path = open_pty_pair()
+        self.firmware = SimulatedMiaFirmware(self.plant, master, clock=time.monotonic)
+        # Room for a minute of commands at 50 Hz and more (the delivery probe reads it).
+        self.firmware.log = collections.deque(maxlen=1 << 17)
+        self._closers.insert(0, self.firmware.close)
+        return path
+
+    def _open_camera(self) -> None:
+        """The real camera and its perception (none for ``sim``: the env's pipeline renders)."""
+        self.camera_device: Any = None
+        self.real_perception: Any = None
+        #: Whether a replayed recording has run out (the run ends after that cycle).
+        self.camera_ended = False
+        self._last_frame: Any = None
+        self.recorder: Any = None
+        if self.config.record is not None:
+            from prosthesis_grasp.hardware.cameras import DepthRecorder
+
+            name = self.env.camera_spec.name
+            self.recorder = DepthRecorder(
+                self.config.record,
+                camera_name=name,
+                mount=self.spec.mounts["wrist_camera"],
+                hand=self.spec.name,
+            )
+            self._closers.insert(0, self.recorder.close)
+        if self.camera_source.kind == "sim":
+            return
+        from prosthesis_grasp.hardware.cameras import open_depth_camera
+        from prosthesis_grasp.hardware.real_perception import perception_for_camera
+
+        camera = open_depth_camera(self.camera_source)
+        self._closers.insert(0, camera.close)
+        self.camera_device = camera.start()
+        self.real_perception = perception_for_camera(
+            camera,
+            self.spec,
+            n_observed=self.contract.n_observed,
+            n_imagined=self.contract.n_imagined,
+            rng=self._perception_rng,
+        )
+
+    def _make_trigger(self) -> Any:
+        from prosthesis_grasp.emg import EmgTrigger, SimulatedSource, TriggerConfig, UserConfig
+
+        cfg = self.config
+        source = SimulatedSource(user=UserConfig(autonomy=cfg.mode))
+        trigger_config = TriggerConfig.for_rate(source.fs_hz, mode=cfg.mode)
+        cal_rng, emg_rng = self._trigger_rng.spawn(2)
+        trigger = EmgTrigger(trigger_config, source.calibrate(trigger_config, cal_rng), source)
+        trigger.reset(emg_rng)
+        return trigger
+
+    def _begin_run_state(self) -> None:
+        self._notified: set[str] = set()
+        #: Loop times (s) at which the object was first in reach and the grasp first closed.
+        self.in_reach_at: float | None = None
+        self.grasp_closed_at: float | None = None
+        self._cycle0 = 0
+        self._loop_t0 = 0.0
+
     # ------------------------------------------------------------------ lifetime
 
     def start(self) -> BridgeSession:
-        """Start the firmware and bridge threads and the driver's stream switches; set the
-        thread switch interval (``switch_interval_s``)."""
+        """Start the firmware and bridge threads; set the thread switch interval."""
         if self.config.switch_interval_s is not None:
             previous = sys.getswitchinterval()
             sys.setswitchinterval(self.config.switch_interval_s)
             self._closers.append(lambda: sys.setswitchinterval(previous))
-        self.firmware.start()
-        self._closers.insert(0, self.firmware.stop)
+        if self.firmware is not None:
+            self.firmware.start()
+            self._closers.insert(0, self.firmware.stop)
         self.bridge.start()
         self._closers.insert(0, self.bridge.stop)
         self._started = True
@@ -458,7 +483,7 @@ class BridgeSession:
     def close(self) -> None:
         """Stop the hand (:meth:`stop_hand`) if the session has started, then every thread, and
         release every resource (idempotent)."""
-        if self._started and not self.bridge.safe.faults & Fault.STOPPED:
+        if self._started and not self.bridge.safe.latched:
             try:
                 self.stop_hand()
             except Exception as exc:  # a broken bus or hand must not keep the rest open
@@ -469,30 +494,50 @@ class BridgeSession:
             closer()
 
     def stop_hand(self, timeout_s: float = 0.5) -> bool:
-        """Send the stop command over CAN, as a controller would: the bridge holds every motor
-        (speed 0) and latches until a reset. Wait up to ``timeout_s`` for the bridge to latch
-        and the hand's firmware to receive speed 0 for every motor.
+        """Send the hand to its safe state over CAN, as a controller would: ``hold`` sends the
+        stop command (the bridge holds every motor at speed 0), ``open`` the cancel command (the
+        bridge opens the hand); either latches until a reset. Wait up to ``timeout_s`` for the
+        bridge to latch (and, on the simulated hand, for its firmware to receive the hold or
+        the open pose for every motor).
 
         Returns:
-            Whether both happened within ``timeout_s``.
+            Whether that happened within ``timeout_s``.
         """
         sent = time.monotonic()
-        self.client.stop()
+        opening = self.config.safe_state == "open"
+        latch = Fault.CANCELLED if opening else Fault.STOPPED
+        if opening:
+            self.client.cancel()
+        else:
+            self.client.stop()
         deadline = sent + timeout_s
         while time.monotonic() < deadline:
-            if self.bridge.safe.faults & Fault.STOPPED and self._held_since(sent):
+            latched = bool(self.bridge.safe.faults & latch)
+            if latched and (self.firmware is None or self._safe_since(sent, opening)):
                 return True
+            # The controller's heartbeat goes on while it waits: a lost heartbeat now would be
+            # a fault of its own.
+            self.client.service()
             time.sleep(0.002)
         return False
 
-    def _held_since(self, since: float) -> bool:
-        """Whether the firmware has logged speed 0 for every motor since ``since`` (s)."""
-        held = {
-            c.motor
-            for t, c in list(self.firmware.log)
-            if t >= since and isinstance(c, SpeedCommand) and c.speed == 0
-        }
-        return held >= set(MOTOR_NAMES)
+    def _safe_since(self, since: float, opening: bool) -> bool:
+        """Whether the firmware was told the safe state: speed 0 for every motor since
+        ``since`` (s; hold), or, as the last position command of every motor, the open pose
+        (open; a bridge does not resend a target the hand already has)."""
+        from prosthesis_grasp.hardware.presets import open_pose_units
+
+        log = list(self.firmware.log)
+        if not opening:
+            held = {
+                c.motor
+                for t, c in log
+                if t >= since and isinstance(c, SpeedCommand) and c.speed == 0
+            }
+            return held >= set(MOTOR_NAMES)
+        last = {c.motor: c.position for _, c in log if isinstance(c, PositionCommand)}
+        open_units = dict(zip(MOTOR_NAMES, open_pose_units().tolist(), strict=True))
+        return all(m in last and abs(last[m] - open_units[m]) <= 1.0 for m in MOTOR_NAMES)
 
     def __enter__(self) -> BridgeSession:
         return self.start()
@@ -500,48 +545,201 @@ class BridgeSession:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    # ------------------------------------------------------------------ episodes
+
+    def _require_sim(self, what: str) -> None:
+        if self.plant is None:
+            raise ConfigError(
+                f"{what} needs the simulated hand (--hand sim); got {self.config.hand}"
+            )
+
+    def begin_episode(self, object_name: str | None = None, seed: int | None = None) -> str:
+        """Start an episode on the simulated hand: the hand is sent open through the bridge and
+        held there until the bridge's ramps are open, then the env resets (``seed``,
+        ``options={"object": object_name}``); the policy, the trigger and the run's events
+        start afresh. Returns the episode's object name.
+
+        Raises:
+            ConfigError: a real hand (no episodes to begin).
+        """
+        self._require_sim("begin_episode()")
+        if not self._started:
+            self.start()
+        if self.bridge.safe.latched:
+            raise HardwareError(
+                f"the bridge is latched ({self.bridge.safe.faults!r}): it refuses motion until "
+                f"a reset, so no episode can begin; {self.bridge.safe.fault_reason or ''}"
+            )
+        self._settle_open()
+        options = {"object": object_name} if object_name is not None else None
+        reset = getattr(self.policy, "reset", None)
+        with self._holding_open():
+            _, info = self.plant.begin_episode(seed=seed, options=options)
+            self._dry_cycle()
+        if callable(reset):
+            reset()
+        if self.trigger is not None:
+            self.trigger.reset(self._trigger_rng.spawn(1)[0])
+        self._begin_run_state()
+        return str(info.get("object", object_name))
+
+    @contextlib.contextmanager
+    def _holding_open(self) -> Iterator[None]:
+        """While the body runs, a thread sends the open pose and the heartbeat at the loop
+        rate, as the controller's loop would: the bridge's watchdog and heartbeat stay fed
+        while the env resets."""
+        from prosthesis_grasp.hardware.presets import open_pose_units
+
+        open_rad = units_to_rad(open_pose_units())
+        done = threading.Event()
+
+        def keep() -> None:
+            while not done.wait(1.0 / self.rate_hz):
+                self.client.service()
+                self.client.set_positions_rad(open_rad)
+
+        thread = threading.Thread(target=keep, name="bridge-hold-open", daemon=True)
+        thread.start()
+        try:
+            yield
+        finally:
+            done.set()
+            thread.join()
+
+    def _dry_cycle(self) -> None:
+        """One cycle of the camera, perception and policy, its targets not sent (its tick's
+        index is -1): an episode's first render and network call take longer than a loop
+        period."""
+        self.act(self.perception(self.camera(Tick(-1, time.monotonic()))))
+
+    def _settle_open(self, timeout_s: float = 2.0) -> None:
+        """Send the open pose at the loop rate until the bridge forwards it (its ramps, slew
+        limited, may still be on their way from the last episode's grasp)."""
+        from prosthesis_grasp.hardware.presets import open_pose_units
+
+        open_units = open_pose_units()
+        deadline = time.monotonic() + timeout_s
+        period = 1.0 / self.rate_hz
+        while time.monotonic() < deadline:
+            self.client.service()
+            self.client.set_positions_rad(units_to_rad(open_units))
+            ramps = self.bridge.safe.ramp_targets()
+            if np.all(np.isfinite(ramps)) and np.allclose(ramps, open_units, atol=1.0):
+                return
+            time.sleep(period)
+        raise HardwareError(
+            f"the bridge did not bring the hand open within {timeout_s:g} s (its ramps at "
+            f"{self.bridge.safe.ramp_targets().tolist()} motor units, open is "
+            f"{open_units.tolist()}); faults {self.bridge.safe.faults!r}"
+        )
+
+    def run_episode(
+        self, object_name: str | None = None, seed: int | None = None, *, gc_control: bool = False
+    ) -> EpisodeRun:
+        """One whole episode on the simulated hand through the bridge: :meth:`begin_episode`,
+        then the loop until the env ends the episode (or :data:`EPISODE_MARGIN_S` past its
+        goal).
+
+        Raises:
+            ConfigError: a real hand.
+        """
+        from prosthesis_grasp.hardware.realtime import RealtimeLoop
+
+        name = self.begin_episode(object_name, seed)
+        plant = self.plant
+        limit = plant.goal_time + EPISODE_MARGIN_S
+        loop = RealtimeLoop(
+            self.stages(), rate_hz=self.rate_hz, clock=time.monotonic, gc_control=gc_control
+        )
+        stats = loop.run(
+            until=lambda: plant.outcome is not None or plant.time > limit, stop_on_interrupt=True
+        )
+        if stats.interrupted:
+            self._interrupted(stats, None)
+        info = dict(plant.outcome) if plant.outcome is not None else {}
+        outcome = str(info.get("outcome", "interrupted" if stats.interrupted else "unfinished"))
+        return EpisodeRun(name, seed, outcome, bool(info.get("is_success", False)), info, stats)
+
     # ------------------------------------------------------------------ stages
 
-    def camera(self, tick: Tick) -> tuple[Tick, Any, NDArray[np.float64]]:
-        """Render the wrist depth image (m) of the plant's current state."""
-        data = self.plant.snapshot()
-        return tick, data, self.pipeline.render_depth(data)
+    def _loop_time(self, tick: Any) -> float:
+        return float(tick.index) / self.rate_hz
 
-    def perception(self, frame: tuple[Tick, Any, NDArray[np.float64]]) -> Observation:
-        """Depth -> fused cloud (hand frame), measured motor angles, the reach test."""
-        from prosthesis_grasp.perception.fusion import fuse
+    def camera(self, tick: Any) -> tuple[Any, Any]:
+        """The camera's frame: a snapshot of the simulated scene (rendered by the perception
+        stage through the env's pipeline) or a depth frame of the real camera."""
+        from prosthesis_grasp.hardware.cameras import ReplayEndedError
 
-        tick, data, depth = frame
-        observed, filled = self.pipeline.observed_points(data, depth, self._perception_rng)
-        imagined = self.pipeline.imagined_points(data)
-        cloud = fuse(observed, filled, imagined, mode="onehot")
+        if self.camera_source.kind == "sim":
+            snapshot = self.plant.snapshot()
+            if self.recorder is not None and tick.index >= 0:
+                from prosthesis_grasp.hardware.cameras import as_depth_frame
+
+                pipeline = self.env.pipeline
+                depth = pipeline.render_depth(snapshot[1])
+                self.recorder.write(as_depth_frame(depth, pipeline.intrinsics))
+            return tick, snapshot
+        try:
+            self._last_frame = self.camera_device.read()
+        except ReplayEndedError:
+            # The recording is over: this cycle runs on its last frame and the run ends.
+            self.camera_ended = True
+        if self.recorder is not None and tick.index >= 0 and not self.camera_ended:
+            self.recorder.write(self._last_frame)
+        return tick, self._last_frame
+
+    def perception(self, frame: tuple[Any, Any]) -> BridgeObservation:
+        """Frame -> fused cloud (hand frame), measured motor angles and speeds, the approach's
+        timing, the trigger state, the reach test."""
+        from prosthesis_grasp.emg import TriggerState
+        from prosthesis_grasp.hardware.transmission import speed_units_to_rad_s
+
+        tick, image = frame
+        state = self.client.state()
         measured = self.client.positions_rad
         positions = np.where(np.isfinite(measured), measured, 0.0)
-        return Observation(tick, cloud, positions, self.reach.in_reach(cloud))
+        speeds = speed_units_to_rad_s(np.nan_to_num(state.speeds), np.nan_to_num(state.positions))
+        if self.camera_source.kind == "sim":
+            model, data = image
+            cloud = self.env.pipeline.observe(model, data)
+        else:
+            cloud = self.real_perception.observe(image, positions)
+        cfg = self.config
+        seen = in_reach(cloud, self.grasp_point_hand, cfg.reach_radius_m, cfg.reach_points)
+        if self.plant is not None:
+            time_s, goal_s = self.plant.time, self.plant.goal_time
+        else:
+            time_s = self._loop_time(tick)
+            goal_s = time_s if (seen or self.in_reach_at is not None) else REAL_APPROACH_S
+        trigger_state = TriggerState.ENGAGED if self.trigger is None else self.trigger.state
+        return BridgeObservation(cloud, positions, speeds, time_s, goal_s, trigger_state, seen)
 
-    def act(self, obs: Observation) -> tuple[Observation, NDArray[np.float64]]:
+    def act(self, obs: BridgeObservation) -> tuple[BridgeObservation, NDArray[np.float64]]:
         """Run the policy."""
-        return obs, np.asarray(self.policy(obs.cloud, obs.positions_rad), float)
+        return obs, np.asarray(self.policy(obs), float)
 
-    def gate(self, act: tuple[Observation, NDArray[np.float64]]) -> NDArray[np.float64]:
+    def gate(self, act: tuple[BridgeObservation, NDArray[np.float64]]) -> NDArray[np.float64]:
         """Advance the EMG trigger by one period, report episode events, mask the targets:
         open on a cancel or release, no closing beyond the measured pose unless allowed."""
         from prosthesis_grasp.emg import EpisodeEvent
 
         obs, targets = act
+        t = obs.time_s
+        if obs.in_reach and self.in_reach_at is None:
+            self.in_reach_at = t
+        strain = self.client.state().strain[:, 0]
+        grasp_closed = self.grasp_closed_at is None and self.in_grasp(strain)
+        if grasp_closed:
+            self.grasp_closed_at = t
         trigger = self.trigger
-        t = obs.tick.index / self.config.rate_hz
+        if trigger is None:
+            return targets
         if t >= self.config.approach_start_s:
             self._notify_once(EpisodeEvent.APPROACH_STARTED)
         if obs.in_reach:
-            if self.in_reach_at is None:
-                self.in_reach_at = t
             self._notify_once(EpisodeEvent.NEAR_GOAL)
-        trigger.advance(1.0 / self.config.rate_hz)
-        strain = self.client.state().strain[:, 0]
-        if self.grasp_closed_at is None and self.in_grasp(strain):
-            self.grasp_closed_at = t
-            self.grasp_closed_plant_s = self.plant.time
+        trigger.advance(1.0 / self.rate_hz)
+        if grasp_closed:
             self._notify_once(EpisodeEvent.GRASP_CLOSED)
         if trigger.opening_requested:
             return np.zeros(3)
@@ -551,6 +749,7 @@ class BridgeSession:
         return targets
 
     def _notify_once(self, event: Any) -> None:
+        assert self.trigger is not None
         if event.value not in self._notified:
             self._notified.add(event.value)
             self.trigger.notify(event)
@@ -562,19 +761,10 @@ class BridgeSession:
         return bool(touching[0] and (touching[1] or touching[2]))
 
     def drive(self, targets: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Service the CAN client (status in, heartbeat out) and send the targets; the send
-        time (monotonic clock, s) is kept for the delivery probe."""
+        """Service the CAN client (status in, heartbeat out) and send the targets."""
         self.client.service()
         self.client.set_positions_rad(targets)
         return targets
-
-    def time_to_goal(self) -> float:
-        """Time left until the object reaches its grasp position, s (plant time; 0 without a
-        hand-over)."""
-        cfg = self.plant.config
-        if not any(cfg.handover_start_m):
-            return 0.0
-        return max(cfg.handover_delay_s + cfg.handover_duration_s - self.plant.time, 0.0)
 
     def stages(self) -> list[tuple[str, Callable[[Any], Any]]]:
         """The loop's stages in order."""
@@ -585,6 +775,8 @@ class BridgeSession:
             ("trigger", self.gate),
             ("driver", self.drive),
         ]
+
+    # ------------------------------------------------------------------ runs
 
     def probe_driver(self, levels: int = PROBE_LEVELS) -> Callable[[NDArray[np.float64]], Any]:
         """A driver stage that adds ``k % levels`` motor units to the MRL target of cycle ``k``
@@ -606,7 +798,9 @@ class BridgeSession:
 
     def delivery_times(self) -> NDArray[np.float64]:
         """Time (monotonic clock, s) at which each probed command, or a newer one that
-        superseded it, reached the firmware (:func:`match_deliveries`), in probe order."""
+        superseded it, reached the simulated firmware (:func:`match_deliveries`), in probe
+        order."""
+        self._require_sim("the delivery probe")
         log = [(t, c.position) for t, c in list(self.firmware.log) if _is_mrl_position(c)]
         return match_deliveries(
             self.probe_send_times(),
@@ -626,75 +820,86 @@ class BridgeSession:
         found = np.isfinite(received)
         return received[found] - self.probe_send_times()[found], int(np.count_nonzero(~found))
 
-    def run(self, duration_s: float, *, probe: bool = False, gc_control: bool = False) -> LoopStats:
-        """Run the loop for ``duration_s`` seconds (started if needed), on the monotonic clock
-        (the firmware log's), with the delivery probe as the driver stage if ``probe``, and
-        the loop's garbage-collector control if ``gc_control``
-        (:class:`~prosthesis_grasp.hardware.realtime.RealtimeLoop`).
+    def run(self, duration_s: float, *, probe: bool = False, gc_control: bool = False) -> Any:
+        """Run the loop for ``duration_s`` seconds (started if needed; on the simulated hand an
+        episode is begun first if none is running), on the monotonic clock, with the delivery
+        probe as the driver stage if ``probe``, and the loop's garbage-collector control if
+        ``gc_control`` (:class:`~prosthesis_grasp.hardware.realtime.RealtimeLoop`).
 
         Ctrl-C (``KeyboardInterrupt``) ends the loop: the hand is stopped (:meth:`stop_hand`), a
         summary logged, and the statistics so far returned with ``interrupted`` set.
         """
+        from prosthesis_grasp.hardware.realtime import RealtimeLoop
+
         if not self._started:
             self.start()
+        if self.plant is not None and not self.plant.ready:
+            self.begin_episode(seed=self.config.seed)
         stages = self.stages()
         if probe:
             stages[-1] = ("driver", self.probe_driver())
         loop = RealtimeLoop(
-            stages, rate_hz=self.config.rate_hz, clock=time.monotonic, gc_control=gc_control
+            stages, rate_hz=self.rate_hz, clock=time.monotonic, gc_control=gc_control
         )
-        stats = loop.run(duration_s=duration_s, stop_on_interrupt=True)
+        stats = loop.run(
+            duration_s=duration_s, until=lambda: self.camera_ended, stop_on_interrupt=True
+        )
         if stats.interrupted:
-            self.hand_stopped = stopped = self.stop_hand()
-            logger.warning(
-                "bridge interrupted after %d cycles (%.2f s of %g s) at %g Hz, %d overruns: %s; "
-                "faults %r",
-                stats.cycles,
-                stats.elapsed_s,
-                duration_s,
-                self.config.rate_hz,
-                stats.overruns,
-                "hand stopped (bridge latched, every motor at speed 0)"
-                if stopped
-                else "the stop was not confirmed",
-                self.bridge.safe.faults,
-            )
+            self._interrupted(stats, duration_s)
         return stats
 
-    def failure(self, stats: LoopStats) -> str | None:
-        """Why a run has failed, or ``None``: the bridge's safety layer tripped its watchdog,
-        lost the controller's heartbeat or the hand, or read malformed frames
-        (:data:`RUN_FAULTS`), or more than ``max_overrun_fraction`` of the cycles overran."""
-        reasons = []
-        safe = self.bridge.safe
-        faults = safe.faults & RUN_FAULTS
-        if faults:
-            cfg = self.config
-            names = "|".join(f.name or "" for f in Fault if f & faults)
-            detail = []
-            if faults & Fault.WATCHDOG:
-                trips = safe.stats.watchdog_trips
-                detail.append(
-                    f"watchdog: no command for more than {cfg.watchdog_timeout_s:g} s, "
-                    f"{trips} trip{'' if trips == 1 else 's'}"
-                )
-            if faults & Fault.HEARTBEAT_LOST:
-                detail.append(f"no controller heartbeat for {cfg.heartbeat_timeout_s:g} s")
-            if faults & Fault.HAND_LOST:
-                detail.append("the hand stopped answering its keep-alive")
-            if faults & Fault.MALFORMED:
-                detail.append(f"{self.bridge.stats.malformed} malformed CAN frames")
-            reasons.append(f"the bridge faulted ({names}: {'; '.join(detail)})")
+    def _interrupted(self, stats: Any, duration_s: float | None) -> None:
+        self.hand_stopped = stopped = self.stop_hand()
+        logger.warning(
+            "bridge interrupted after %d cycles (%.2f s%s) at %g Hz, %d overruns: %s; faults %r",
+            stats.cycles,
+            stats.elapsed_s,
+            "" if duration_s is None else f" of {duration_s:g} s",
+            self.rate_hz,
+            stats.overruns,
+            (
+                f"hand sent to its safe state ({self.config.safe_state}; the bridge latched)"
+                if stopped
+                else "the safe state was not confirmed"
+            ),
+            self.bridge.safe.faults,
+        )
+
+    def run_failure(self, stats: Any) -> str | None:
+        """Why a run failed other than by a fault of the bridge, or ``None``: more than
+        ``max_overrun_fraction`` of its cycles overran their period."""
         if stats.cycles and stats.overruns > self.config.max_overrun_fraction * stats.cycles:
             slowest = max(stats.overrun_stages, key=lambda k: stats.overrun_stages[k], default="")
-            reasons.append(
+            return (
                 f"{stats.overruns} of {stats.cycles} cycles ({stats.overruns / stats.cycles:.0%}) "
-                f"overran the {1e3 / self.config.rate_hz:.3g} ms period at "
-                f"{self.config.rate_hz:g} Hz (at most {self.config.max_overrun_fraction:.0%} "
+                f"overran the {1e3 / self.rate_hz:.3g} ms period at "
+                f"{self.rate_hz:g} Hz (at most {self.config.max_overrun_fraction:.0%} "
                 f"may; slowest stage {slowest!r}, end-to-end median "
                 f"{stats.end_to_end.median * 1e3:.3g} ms); lower the rate"
             )
-        return "; ".join(reasons) or None
+        return None
+
+    def fault_report(self, stats: Any) -> Any:
+        """The run's fault classes, exit code and summary lines
+        (:func:`prosthesis_grasp.hardware.faults.report`): every fault the bridge's safety
+        layer has seen, the overruns, and an interruption."""
+        from prosthesis_grasp.hardware.faults import report
+
+        interruption = ""
+        if stats.interrupted:
+            interruption = (
+                f"interrupted after {stats.cycles} cycles ({stats.elapsed_s:.2f} s); the hand was "
+                + ("sent to its safe state" if self.hand_stopped else "not confirmed safe")
+                + f" ({self.config.safe_state})"
+            )
+        return report(
+            self.bridge,
+            client=self.client,
+            run_failure=self.run_failure(stats),
+            interrupted=bool(stats.interrupted),
+            interruption=interruption,
+            channel=str(self.channel or ""),
+        )
 
 
 def match_deliveries(

@@ -15,7 +15,8 @@ and seed 004's 200 ms response-time requirement 3(e), the ratios bridge / baseli
 each), so that a load change on the machine shows as a difference between the two.
 
 Parity (``--parity N``): the shipped policy on N planned episodes (protocol v2's plan over the
-seen split: the same objects and reset seeds) run in the env in-process and through the whole
+seen split, one episode on each of N objects spread evenly over the split: the same objects and
+reset seeds) run in the env in-process and through the whole
 chain (CAN -> bridge -> serial over a pty -> simulated firmware -> the env's episode) at the
 policy's 20 Hz; prints both success rates with Wilson 95 % intervals, the paired table and
 whether the bridge's rate lies in the env's interval.
@@ -28,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import gc
 import os
 import sys
 import time
@@ -61,8 +63,23 @@ def report(title: str, stats: LoopStats, total: LatencyStats) -> None:
     print(f"  {'end-to-end':<22} {_ms(total)}   max {total.max * 1e3:.3f} ms")
 
 
+def _pause(session: BridgeSession, paused: bool) -> None:
+    """Latch the bridge in its hold (stop) for a baseline run, or release it (reset): a latched
+    bridge supervises neither its watchdog nor the controller's heartbeat."""
+    from prosthesis_grasp.hardware.safety import Fault
+
+    safe = session.bridge.safe
+    (session.client.stop if paused else session.client.reset)()
+    deadline = time.monotonic() + 1.0
+    while bool(safe.faults & Fault.STOPPED) != paused and time.monotonic() < deadline:
+        session.client.service()
+        time.sleep(0.002)
+
+
 def baseline_run(session: BridgeSession, duration: float, gc_control: bool) -> LoopStats:
-    """The same stages, the driver stage writing the targets into the plant in-process."""
+    """The same stages, the driver stage writing the targets into the plant in-process (the
+    bridge paused meanwhile, and left paused)."""
+    _pause(session, True)
     stages = session.stages()
     stages[-1] = ("driver", session.plant.set_position_targets_rad)
     loop = RealtimeLoop(
@@ -136,6 +153,13 @@ def main() -> None:
         print(f"thread switch interval {sys.getswitchinterval() * 1e3:g} ms")
         baseline_run(session, 1.0, gc_control)  # warm-up: GL contexts, caches
         base_a = baseline_run(session, args.baseline / 2, gc_control)
+        if gc_control:
+            # The loop's start-up collection takes 0.2-0.3 s on this heap, longer than the
+            # bridge's heartbeat timeout: collect and freeze while the bridge is paused, so that
+            # the loop's own collection finds little to do once the bridge is live.
+            gc.collect()
+            gc.freeze()
+        _pause(session, False)
         full = session.run(args.duration, probe=True, gc_control=gc_control)
         received = session.delivery_times()
         sent = session.probe_send_times()
@@ -195,7 +219,10 @@ def parity(n_episodes: int, seed: int, policy: str) -> None:
     env_kwargs = policy_env_kwargs(policy)
     env = prosthesis_grasp.make_env("mia_grasp", **env_kwargs)
     objects = env.unwrapped.object_names
-    plan = make_plan(objects, seed, episodes=n_episodes)[:n_episodes]
+    # One episode per object, N of them evenly over the object list (every category).
+    full = make_plan(objects, seed, episodes_per_object=1)
+    picks = np.unique(np.linspace(0, len(full) - 1, min(n_episodes, len(full))).round())
+    plan = [full[int(i)] for i in picks]
     split = env_kwargs.get("split", "seen")
     print(f"parity: {len(plan)} planned episodes of the {split!r} split, policy {policy!r}")
     start = time.perf_counter()

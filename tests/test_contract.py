@@ -108,7 +108,9 @@ def test_env_observation_is_the_contracts_observation_of_its_own_state() -> None
             joint_q = data.qpos[scene.motor_joint_qpos]
             sign = np.where(base.motors.positions < 0.0, -1.0, 1.0)
             positions = np.where(signed, sign * np.abs(joint_q), joint_q)
-            velocities = data.qvel[scene.motor_joint_dof]
+            # What the hand's encoders report: the motors' signed velocities (the index's
+            # joint velocity is its flexion rate, the motor's velocity times its sign).
+            velocities = np.where(signed, sign, 1.0) * data.qvel[scene.motor_joint_dof]
             rebuilt = contract.observation(
                 obs["points"],
                 positions,
@@ -165,7 +167,13 @@ def test_proprio_normalises_positions_and_velocities(small: ObservationContract)
     v = np.array([1.0, -9.0, 2.0])
     proprio = small.proprio(q, v)
     assert proprio.dtype == np.float32 and proprio.shape == (6,)
-    expected = np.clip(np.concatenate([2.0 * (q - low) / (high - low) - 1.0, v / speed]), -1, 1)
+    # The index (signed range) at -0.7 rad: its motor velocity 2 rad/s flexes the finger back,
+    # a flexion rate of -2 rad/s, as the env observes its joint.
+    flexion = v * np.where((low < 0.0) & (q < 0.0), -1.0, 1.0)
+    assert flexion[2] == -2.0
+    expected = np.clip(
+        np.concatenate([2.0 * (q - low) / (high - low) - 1.0, flexion / speed]), -1, 1
+    )
     np.testing.assert_array_equal(proprio, expected.astype(np.float32))
     np.testing.assert_allclose(small.proprio(low, 0 * v)[:3], [-1, -1, -1])
     np.testing.assert_allclose(small.proprio(high, speed)[:6], [1, 1, 1, 1, 1, 1])

@@ -257,3 +257,18 @@ def test_a_failed_hand_link_latches_serial_error_and_a_reset_does_not_clear_it(c
     safe.reset()
     run(clock, safe, 0.02)
     assert safe.faults == Fault.NONE and safe.faults_seen & Fault.SERIAL_ERROR
+
+
+def test_after_a_reset_the_heartbeat_rearms_with_the_next_heartbeat_or_command():
+    clock, _plant, safe = make(SafetyConfig(watchdog_timeout_s=10.0, heartbeat_timeout_s=0.3))
+    safe.heartbeat()
+    run(clock, safe, 0.1, each=safe.heartbeat)
+    safe.stop()
+    safe.reset()
+    run(clock, safe, 1.0)  # the controller pauses after its reset: nothing moves, nothing trips
+    assert safe.faults == Fault.NONE and safe.stats.heartbeat_trips == 0
+    safe.set_positions([0, 80, 0])  # its first command re-arms the heartbeat supervision ...
+    run(clock, safe, 0.25)
+    assert safe.faults == Fault.NONE
+    run(clock, safe, 0.1)  # ... and 0.35 s without a heartbeat since then trips it
+    assert safe.faults & Fault.HEARTBEAT_LOST and safe.stats.heartbeat_trips == 1

@@ -458,8 +458,14 @@ class ObservationContract:
     def proprio(
         self, motor_positions_rad: ArrayLike, motor_velocities_rad_s: ArrayLike
     ) -> NDArray[np.float32]:
-        """The ``proprio`` vector of the motors' signed positions (rad) and velocities (rad/s),
-        in :attr:`motor_names` order (the index motor's sign: < 0 opposes the thumb).
+        """The ``proprio`` vector of the motors' signed positions (rad) and signed velocities
+        (rad/s), as a hand's encoders report them, in :attr:`motor_names` order (the index
+        motor's sign: < 0 opposes the thumb).
+
+        The env observes each motor's primary joint: its position signed by the motor (the
+        finger flexes by ``|q|`` either way) and the joint's own velocity. For a motor with a
+        signed range (the index) that velocity is the finger's flexion rate, ``sign(q)`` times
+        the motor's velocity; this method converts a reported motor velocity to it.
 
         Raises:
             ConfigError: not one finite value per motor.
@@ -467,7 +473,11 @@ class ObservationContract:
         what = ", ".join(self.motor_names)
         q = _finite_vector("motor_positions_rad", motor_positions_rad, self.n_motors, what)
         v = _finite_vector("motor_velocities_rad_s", motor_velocities_rad_s, self.n_motors, what)
-        return np.array(self.proprio_values(q, v), dtype=np.float32)
+        flexion = [
+            (-vi if qi < 0.0 else vi) if lo < 0.0 else vi
+            for qi, vi, (lo, _) in zip(q, v, self.motor_ranges, strict=True)
+        ]
+        return np.array(self.proprio_values(q, flexion), dtype=np.float32)
 
     def trigger_index(self, trigger_state: TriggerState | int | str) -> int:
         """The position of ``trigger_state`` (a TriggerState, its lower-case name, or its

@@ -74,6 +74,8 @@ class BridgeObservation:
             trajectory; on a real hand the moment the object was first seen in reach).
         trigger_state: the EMG trigger's state.
         in_reach: whether the object is within reach in this cycle's cloud.
+        fresh: whether the cloud is this cycle's: perception runs at the contract's control
+            rate, and on the loop's cycles between the last cloud stands.
     """
 
     cloud: NDArray[np.float32]
@@ -83,6 +85,7 @@ class BridgeObservation:
     goal_time_s: float
     trigger_state: TriggerState
     in_reach: bool
+    fresh: bool = True
 
 
 #: A policy: one cycle's observation -> joint targets, rad (thumb, mrl, index).
@@ -202,9 +205,10 @@ class EnvFacts:
 class AgentPolicy:
     """A ``predict``-style agent as a bridge policy, its observation built by its contract.
 
-    The agent's actions are motor velocities (fractions of each motor's top speed); they are
-    integrated over the loop's period, so a loop faster than the contract's control rate moves
-    the motors at the same speeds in finer steps.
+    The agent's actions are motor velocities (fractions of each motor's top speed), integrated
+    over the loop's period. The agent acts on fresh observations only (the contract's control
+    rate, the rate it was trained at); a loop faster than that integrates the last velocity on
+    the cycles between, so the motors move at the agent's speeds in finer steps.
 
     Args:
         agent: an object with ``predict(obs, deterministic=True) -> (action, state)``.
@@ -230,10 +234,13 @@ class AgentPolicy:
         self._speed = np.array([m.max_speed for m in spec.motors])  # rad/s
         self._dt = 1.0 / (contract.control_hz if rate_hz is None else rate_hz)
         self.setpoints: NDArray[np.float64] | None = None
+        self._velocity: NDArray[np.float64] | None = None
 
     def reset(self) -> None:
-        """Forget the set-points (a new approach starts from the measured pose)."""
+        """Forget the set-points and the last action (a new approach starts from the measured
+        pose)."""
         self.setpoints = None
+        self._velocity = None
 
     def observation(self, obs: BridgeObservation) -> dict[str, NDArray[np.float32]]:
         """The env observation of this cycle, as the contract defines it."""
@@ -247,8 +254,11 @@ class AgentPolicy:
     def __call__(self, obs: BridgeObservation) -> NDArray[np.float64]:
         """Joint targets, rad: the set-points moved by the agent's velocities for one control
         period."""
-        action, _ = self.agent.predict(self.observation(obs), deterministic=True)
-        velocity = np.clip(np.asarray(action, float).reshape(-1)[: len(self._low)], -1.0, 1.0)
+        if obs.fresh or self._velocity is None:
+            action, _ = self.agent.predict(self.observation(obs), deterministic=True)
+            flat = np.asarray(action, float).reshape(-1)[: len(self._low)]
+            self._velocity = np.clip(flat, -1.0, 1.0)
+        velocity = self._velocity
         if self.setpoints is None:
             self.setpoints = np.clip(np.asarray(obs.positions_rad, float), self._low, self._high)
         self.setpoints = np.clip(

@@ -258,9 +258,6 @@ class EnvHandPlant(HandPlant):
                     action = np.concatenate([action, np.zeros(n_actions - len(action))])
                 _, terminated, info = env.advance(action)
                 self.steps += 1
-                index = float(env.motors.positions[2])
-                if abs(index) > _SIGN_EPS:
-                    self._index_sign = 1.0 if index > 0.0 else -1.0
                 if terminated:
                     self.outcome = info
                     logger.info(
@@ -273,6 +270,9 @@ class EnvHandPlant(HandPlant):
     def _signed_joint_rad(self) -> NDArray[np.float64]:
         env = self.env
         assert env.data is not None
+        index = float(env.motors.positions[2])
+        if abs(index) > _SIGN_EPS:
+            self._index_sign = 1.0 if index > 0.0 else -1.0
         q = env.data.qpos[env.scene.motor_joint_qpos].copy()
         q[2] = self._index_sign * abs(q[2])
         return q
@@ -291,9 +291,10 @@ class EnvHandPlant(HandPlant):
                 return np.zeros(3)
             env = self.env
             assert env.data is not None
+            q = self._signed_joint_rad()
             omega = env.data.qvel[env.scene.motor_joint_dof].copy()
             omega[2] *= self._index_sign
-            return rad_s_to_speed_units(omega, rad_to_units(self._signed_joint_rad()))
+            return rad_s_to_speed_units(omega, rad_to_units(q))
 
     def currents(self) -> NDArray[np.float64]:
         """Motor currents, 0-1024: idle plus the primary servo's force over its nominal limit,
@@ -342,8 +343,9 @@ class EnvHandPlant(HandPlant):
     # ------------------------------------------------------------------ camera
 
     def snapshot(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
-        """The current model and a copy of its state with kinematics and cameras computed, for
-        rendering outside the lock (the copy is overwritten by the next call).
+        """The current model and a copy of its state (``mj_copyData``: positions, kinematics and
+        cameras as the env's observation sees them), for rendering outside the lock (the copy is
+        overwritten by the next call).
 
         Raises:
             ConfigError: before :meth:`begin_episode`.
@@ -357,10 +359,7 @@ class EnvHandPlant(HandPlant):
             if self._render is None or self._render[0] is not model:
                 self._render = (model, mujoco.MjData(model))
             render = self._render[1]
-            render.qpos[:] = data.qpos
-            render.mocap_pos[:] = data.mocap_pos
-            render.mocap_quat[:] = data.mocap_quat
-            render.time = data.time
-        mujoco.mj_kinematics(model, render)
-        mujoco.mj_camlight(model, render)
+            # The whole state, kinematics as the env's own observation reads them (12 us; the
+            # env observes after mj_step without a further mj_forward).
+            mujoco.mj_copyData(render, model, data)
         return model, render

@@ -183,6 +183,7 @@ class SafeHand(HandInterface):
         self.reasons: dict[Fault, str] = {}
         self._last_command: float | None = None
         self._last_heartbeat: float | None = None
+        self._rearm_heartbeat = False
         self._last_service: float | None = None
         self.stats = SafetyStats()
 
@@ -281,12 +282,17 @@ class SafeHand(HandInterface):
         self._open()
 
     def reset(self, now: float | None = None) -> None:
-        """Clear the latches and faults; the watchdog is re-armed by the next command. A link
-        that is still down trips again at the next :meth:`service` (serial) or bus operation."""
+        """Clear the latches and faults; the watchdog is re-armed by the next command and the
+        heartbeat supervision by the next heartbeat or motion command, whichever comes first (a
+        controller that resets and then pauses, say for a garbage collection, trips nothing
+        while nothing moves). A link that is still down trips again at the next
+        :meth:`service` (serial) or bus operation."""
+        del now  # the re-arming times are the next command's and heartbeat's
         self._faults = Fault.NONE
         self.fault_reason = ""
         self._last_command = None
-        self._last_heartbeat = self._clock() if now is None else now
+        self._last_heartbeat = None
+        self._rearm_heartbeat = True
 
     def heartbeat(self, now: float | None = None) -> None:
         """Record a heartbeat from the controller (arms heartbeat supervision)."""
@@ -332,6 +338,10 @@ class SafeHand(HandInterface):
             self.stats.last_rejection = f"{what} refused: latched faults {self._faults!r}"
             return False
         self._last_command = now
+        if self._rearm_heartbeat and self._last_heartbeat is None:
+            # After a reset the first motion command re-arms the heartbeat supervision.
+            self._last_heartbeat = now
+        self._rearm_heartbeat = False
         return True
 
     def _start_ramps(self) -> None:

@@ -31,13 +31,11 @@ default), the rate the policy was trained at.
 from __future__ import annotations
 
 import collections
-import contextlib
 import itertools
 import logging
 import sys
-import threading
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeGuard, cast
@@ -458,6 +456,9 @@ class BridgeSession:
 
     def _begin_run_state(self) -> None:
         self._notified: set[str] = set()
+        self._control_period = -1
+        self._last_cloud: NDArray[np.float32] | None = None
+        self._last_seen = False
         #: Loop times (s) at which the object was first in reach and the grasp first closed.
         self.in_reach_at: float | None = None
         self.grasp_closed_at: float | None = None
@@ -554,84 +555,63 @@ class BridgeSession:
             )
 
     def begin_episode(self, object_name: str | None = None, seed: int | None = None) -> str:
-        """Start an episode on the simulated hand: the hand is sent open through the bridge and
-        held there until the bridge's ramps are open, then the env resets (``seed``,
-        ``options={"object": object_name}``); the policy, the trigger and the run's events
-        start afresh. Returns the episode's object name.
+        """Start an episode on the simulated hand, as a controller pauses between grasps: the
+        stop command holds the hand (the bridge latches and supervises nothing while latched),
+        the env resets (``seed``, ``options={"object": object_name}``; a new object's scene and
+        grasps take longer than the bridge's timeouts), one dry cycle of camera, perception and
+        policy runs, and the reset command releases the bridge. The policy, the trigger and the
+        run's events start afresh. Returns the episode's object name.
 
         Raises:
             ConfigError: a real hand (no episodes to begin).
+            HardwareError: the bridge is latched by a fault, or does not follow the stop or
+                the reset.
         """
         self._require_sim("begin_episode()")
         if not self._started:
             self.start()
-        if self.bridge.safe.latched:
+        safe = self.bridge.safe
+        if safe.latched:
             raise HardwareError(
-                f"the bridge is latched ({self.bridge.safe.faults!r}): it refuses motion until "
-                f"a reset, so no episode can begin; {self.bridge.safe.fault_reason or ''}"
+                f"the bridge is latched ({safe.faults!r}): it refuses motion until a reset, so "
+                f"no episode can begin; {safe.fault_reason or ''}"
             )
-        self._settle_open()
+        self.client.stop()
+        self._await(lambda: bool(safe.faults & Fault.STOPPED), "latch the stop")
         options = {"object": object_name} if object_name is not None else None
+        _, info = self.plant.begin_episode(seed=seed, options=options)
+        self._dry_cycle()
         reset = getattr(self.policy, "reset", None)
-        with self._holding_open():
-            _, info = self.plant.begin_episode(seed=seed, options=options)
-            self._dry_cycle()
         if callable(reset):
             reset()
         if self.trigger is not None:
             self.trigger.reset(self._trigger_rng.spawn(1)[0])
         self._begin_run_state()
+        self.client.reset()
+        self._await(lambda: not safe.latched, "clear its latches on the reset")
         return str(info.get("object", object_name))
 
-    @contextlib.contextmanager
-    def _holding_open(self) -> Iterator[None]:
-        """While the body runs, a thread sends the open pose and the heartbeat at the loop
-        rate, as the controller's loop would: the bridge's watchdog and heartbeat stay fed
-        while the env resets."""
-        from prosthesis_grasp.hardware.presets import open_pose_units
+    def _await(self, condition: Callable[[], bool], what: str, timeout_s: float = 1.0) -> None:
+        """Service the client (its heartbeat) until ``condition()`` holds.
 
-        open_rad = units_to_rad(open_pose_units())
-        done = threading.Event()
-
-        def keep() -> None:
-            while not done.wait(1.0 / self.rate_hz):
-                self.client.service()
-                self.client.set_positions_rad(open_rad)
-
-        thread = threading.Thread(target=keep, name="bridge-hold-open", daemon=True)
-        thread.start()
-        try:
-            yield
-        finally:
-            done.set()
-            thread.join()
+        Raises:
+            HardwareError: not within ``timeout_s``.
+        """
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            if time.monotonic() > deadline:
+                raise HardwareError(
+                    f"the bridge did not {what} within {timeout_s:g} s; faults "
+                    f"{self.bridge.safe.faults!r}"
+                )
+            self.client.service()
+            time.sleep(0.002)
 
     def _dry_cycle(self) -> None:
         """One cycle of the camera, perception and policy, its targets not sent (its tick's
         index is -1): an episode's first render and network call take longer than a loop
         period."""
         self.act(self.perception(self.camera(Tick(-1, time.monotonic()))))
-
-    def _settle_open(self, timeout_s: float = 2.0) -> None:
-        """Send the open pose at the loop rate until the bridge forwards it (its ramps, slew
-        limited, may still be on their way from the last episode's grasp)."""
-        from prosthesis_grasp.hardware.presets import open_pose_units
-
-        open_units = open_pose_units()
-        deadline = time.monotonic() + timeout_s
-        period = 1.0 / self.rate_hz
-        while time.monotonic() < deadline:
-            self.client.service()
-            self.client.set_positions_rad(units_to_rad(open_units))
-            ramps = self.bridge.safe.ramp_targets()
-            if np.all(np.isfinite(ramps)) and np.allclose(ramps, open_units, atol=1.0):
-                return
-            time.sleep(period)
-        raise HardwareError(
-            f"the bridge did not bring the hand open within {timeout_s:g} s (its ramps at "
-            f"{self.bridge.safe.ramp_targets().tolist()} motor units, open is "
-            f"{open_units.tolist()}); faults {self.bridge.safe.faults!r}"
-        )
 
     def run_episode(
         self, object_name: str | None = None, seed: int | None = None, *, gc_control: bool = False
@@ -665,11 +645,26 @@ class BridgeSession:
     def _loop_time(self, tick: Any) -> float:
         return float(tick.index) / self.rate_hz
 
+    def _control_cycle(self, tick: Any) -> bool:
+        """Whether this cycle starts a new control period of the contract (the policy's trained
+        rate): perception and the policy's network run on those cycles only, the trigger and
+        the commands on every one. The dry cycle (index -1) always does."""
+        if tick.index < 0:
+            return True
+        period = int(np.floor(tick.index * self.contract.control_hz / self.rate_hz + 1e-9))
+        if period == self._control_period:
+            return False
+        self._control_period = period
+        return True
+
     def camera(self, tick: Any) -> tuple[Any, Any]:
-        """The camera's frame: a snapshot of the simulated scene (rendered by the perception
-        stage through the env's pipeline) or a depth frame of the real camera."""
+        """The camera's frame on a control cycle (:meth:`_control_cycle`): a snapshot of the
+        simulated scene (rendered by the perception stage through the env's pipeline) or a
+        depth frame of the real camera; ``None`` on the cycles between."""
         from prosthesis_grasp.hardware.cameras import ReplayEndedError
 
+        if not self._control_cycle(tick):
+            return tick, None
         if self.camera_source.kind == "sim":
             snapshot = self.plant.snapshot()
             if self.recorder is not None and tick.index >= 0:
@@ -690,7 +685,8 @@ class BridgeSession:
 
     def perception(self, frame: tuple[Any, Any]) -> BridgeObservation:
         """Frame -> fused cloud (hand frame), measured motor angles and speeds, the approach's
-        timing, the trigger state, the reach test."""
+        timing, the trigger state, the reach test. Between control cycles (no frame) the last
+        cloud stands (``fresh`` False) and the readings are this cycle's."""
         from prosthesis_grasp.emg import TriggerState
         from prosthesis_grasp.hardware.transmission import speed_units_to_rad_s
 
@@ -699,20 +695,28 @@ class BridgeSession:
         measured = self.client.positions_rad
         positions = np.where(np.isfinite(measured), measured, 0.0)
         speeds = speed_units_to_rad_s(np.nan_to_num(state.speeds), np.nan_to_num(state.positions))
-        if self.camera_source.kind == "sim":
-            model, data = image
-            cloud = self.env.pipeline.observe(model, data)
+        fresh = image is not None or self._last_cloud is None
+        if not fresh:
+            assert self._last_cloud is not None
+            cloud, seen = self._last_cloud, self._last_seen
         else:
-            cloud = self.real_perception.observe(image, positions)
-        cfg = self.config
-        seen = in_reach(cloud, self.grasp_point_hand, cfg.reach_radius_m, cfg.reach_points)
+            if self.camera_source.kind == "sim":
+                model, data = image
+                cloud = self.env.pipeline.observe(model, data)
+            else:
+                cloud = self.real_perception.observe(image, positions)
+            cfg = self.config
+            seen = in_reach(cloud, self.grasp_point_hand, cfg.reach_radius_m, cfg.reach_points)
+            self._last_cloud, self._last_seen = cloud, seen
         if self.plant is not None:
             time_s, goal_s = self.plant.time, self.plant.goal_time
         else:
             time_s = self._loop_time(tick)
             goal_s = time_s if (seen or self.in_reach_at is not None) else REAL_APPROACH_S
         trigger_state = TriggerState.ENGAGED if self.trigger is None else self.trigger.state
-        return BridgeObservation(cloud, positions, speeds, time_s, goal_s, trigger_state, seen)
+        return BridgeObservation(
+            cloud, positions, speeds, time_s, goal_s, trigger_state, seen, fresh
+        )
 
     def act(self, obs: BridgeObservation) -> tuple[BridgeObservation, NDArray[np.float64]]:
         """Run the policy."""

@@ -255,8 +255,8 @@ def test_whole_episodes_on_the_simulated_hand_are_judged_by_the_env(capsys, tmp_
     assert main(argv) == 0
     out = capsys.readouterr().out.splitlines()
     assert re.fullmatch(
-        r"episode 1/2  cylinder_03    seed 0: success \(\d+ cycles, \d+ overruns, end-to-end "
-        r"p99 [\d.]+ ms\)",
+        r"episode 1/2  cylinder_03    seed 0: success \(\d+ cycles, \d+ overruns, loop p99 "
+        r"[\d.]+ ms\)",
         out[0],
     ), out
     assert out[1].startswith("episode 2/2  cylinder_03    seed 1: ")

@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import re
 import sys
-import types
 from pathlib import Path
 
 import mujoco
@@ -341,53 +340,10 @@ def test_realsense_without_the_extra_gives_the_extra_message(monkeypatch) -> Non
         open_depth_camera("realsense")
 
 
-def test_realsense_depth_camera_applies_the_scale_and_reads_the_intrinsics(monkeypatch) -> None:
+def test_realsense_depth_camera_applies_the_scale_and_reads_the_intrinsics(fake_realsense) -> None:
     """Against a stand-in of the pyrealsense2 API (the package is not installed here)."""
     raw = np.arange(48 * 64, dtype=np.uint16).reshape(48, 64)
-
-    class Profile:
-        def get_stream(self, _):
-            return self
-
-        def as_video_stream_profile(self):
-            return self
-
-        def get_intrinsics(self):
-            return types.SimpleNamespace(width=64, height=48, fx=60.0, fy=61.0, ppx=31.0, ppy=24.0)
-
-        def get_device(self):
-            return self
-
-        def first_depth_sensor(self):
-            return self
-
-        def get_depth_scale(self):
-            return 0.00025
-
-    class Pipeline:
-        def start(self, config):
-            return Profile()
-
-        def wait_for_frames(self, timeout_ms):
-            if timeout_ms < 10:
-                raise RuntimeError("Frame didn't arrive within 5")
-            frame = types.SimpleNamespace(get_data=lambda: raw)
-            return types.SimpleNamespace(get_depth_frame=lambda: frame)
-
-        def stop(self):
-            pass
-
-    class Config:
-        def enable_stream(self, *args):
-            pass
-
-    fake = types.SimpleNamespace(
-        config=Config,
-        pipeline=Pipeline,
-        stream=types.SimpleNamespace(depth="depth"),
-        format=types.SimpleNamespace(z16="z16"),
-    )
-    monkeypatch.setitem(sys.modules, "pyrealsense2", fake)
+    fake_realsense(raw)
     with pytest.raises(HardwareError, match=r"RealSense camera is not streaming"):
         RealSenseDepthCamera().read()
     with RealSenseDepthCamera(64, 48, 30) as camera:

@@ -12,7 +12,6 @@ import time
 import can
 import numpy as np
 import pytest
-from can.interfaces.virtual import VirtualBus
 
 from prosthesis_grasp.errors import HardwareError, UnknownNameError
 from prosthesis_grasp.hardware.bus import open_endpoint
@@ -144,15 +143,8 @@ def test_check_can_opens_listens_and_counts_the_message_set():
     ]
 
 
-def test_check_can_uses_the_process_s_shared_handle(monkeypatch):
-    built = []
-
-    class CountingVirtualBus(VirtualBus):
-        def __init__(self, *args, **kwargs) -> None:
-            built.append(kwargs.get("channel", args[0] if args else None))
-            super().__init__(*args, **kwargs)
-
-    monkeypatch.setattr(can.interfaces.virtual, "VirtualBus", CountingVirtualBus)
+def test_check_can_uses_the_process_s_shared_handle(counting_virtual_bus):
+    built = counting_virtual_bus
     channel = f"check-{next(_channels)}"
     bridge_end = open_endpoint("virtual", channel, "bridge")
     try:

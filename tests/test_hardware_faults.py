@@ -101,15 +101,8 @@ def _wait(condition, timeout_s=3.0, each=None):
 # ---------------------------------------------------------------------- one handle per channel
 
 
-def test_bridge_and_client_in_one_process_use_one_bus_handle(monkeypatch):
-    built = []
-
-    class CountingVirtualBus(VirtualBus):
-        def __init__(self, *args, **kwargs) -> None:
-            built.append(kwargs.get("channel", args[0] if args else None))
-            super().__init__(*args, **kwargs)
-
-    monkeypatch.setattr(can.interfaces.virtual, "VirtualBus", CountingVirtualBus)
+def test_bridge_and_client_in_one_process_use_one_bus_handle(counting_virtual_bus):
+    built = counting_virtual_bus
     channel = _channel()
     plant = FirstOrderPlant()
     hand = PlantHand(plant)

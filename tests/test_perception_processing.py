@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-import types
 
 import numpy as np
 import pytest
@@ -177,52 +176,10 @@ def test_realsense_needs_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
         RealSenseCamera()
 
 
-def test_realsense_adaptor_with_a_stand_in_module(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_realsense_adaptor_with_a_stand_in_module(fake_realsense) -> None:
     """The adaptor's use of the pyrealsense2 API, against a minimal stand-in of that API."""
     depth = np.full((48, 64), 1000, dtype=np.uint16)
-
-    class Profile:
-        def get_stream(self, _):
-            return self
-
-        def as_video_stream_profile(self):
-            return self
-
-        def get_intrinsics(self):
-            return types.SimpleNamespace(width=64, height=48, fx=60.0, fy=61.0, ppx=31.0, ppy=24.0)
-
-        def get_device(self):
-            return self
-
-        def first_depth_sensor(self):
-            return self
-
-        def get_depth_scale(self):
-            return 0.00025
-
-    class Pipeline:
-        def start(self, config):
-            self.config = config
-            return Profile()
-
-        def wait_for_frames(self, timeout):
-            frame = types.SimpleNamespace(get_data=lambda: depth)
-            return types.SimpleNamespace(get_depth_frame=lambda: frame)
-
-        def stop(self):
-            pass
-
-    class Config:
-        def enable_stream(self, *args):
-            self.args = args
-
-    fake = types.SimpleNamespace(
-        config=Config,
-        pipeline=Pipeline,
-        stream=types.SimpleNamespace(depth="depth"),
-        format=types.SimpleNamespace(z16="z16"),
-    )
-    monkeypatch.setitem(sys.modules, "pyrealsense2", fake)
+    fake_realsense(depth)
     with RealSenseCamera(64, 48, 30) as camera:
         metres, k = camera.read()
     assert k == Intrinsics(64, 48, 60.0, 61.0, 31.0, 24.0)

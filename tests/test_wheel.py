@@ -34,6 +34,7 @@ SHIPPED_DATA = (
     "prosthesis_grasp/policies/shipped/model.zip",
     "prosthesis_grasp/policies/shipped/vecnormalize.pkl",
     "prosthesis_grasp/policies/shipped/config.yaml",
+    "prosthesis_grasp/policies/shipped/contract.json",
     "prosthesis_grasp/training/configs/mia_grasp.yaml",
     "prosthesis_grasp/hardware/mia_can.dbc",
     "prosthesis_grasp/py.typed",

@@ -212,7 +212,30 @@ def _reason(message: str) -> str:
     return "out_of_range"
 
 
-class CanBridge(BackgroundService):
+class _CanNode:
+    """What the bridge and the client share: sending one frame of the message set on their bus,
+    a failed send reported to the node's ``_bus_failed``."""
+
+    bus: Any
+    stats: Any
+
+    def _bus_failed(self, operation: str, exc: Exception) -> None:
+        raise NotImplementedError
+
+    def _send(self, name: str, signals: dict[str, float]) -> None:
+        import can
+
+        arbitration_id, data = encode_frame(name, signals)
+        message = can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False)
+        try:
+            self.bus.send(message)
+        except (can.CanError, OSError) as exc:
+            self._bus_failed(f"send of {name}", exc)
+            return
+        self.stats.sent += 1
+
+
+class CanBridge(_CanNode, BackgroundService):
     """Forward between a CAN bus and a hand, behind the safety layer.
 
     Args:
@@ -280,18 +303,6 @@ class CanBridge(BackgroundService):
             if timeout > 0.0:  # a bus that keeps failing must not spin the thread
                 time.sleep(timeout)
             return None
-
-    def _send(self, name: str, signals: dict[str, float]) -> None:
-        import can
-
-        arbitration_id, data = encode_frame(name, signals)
-        message = can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False)
-        try:
-            self.bus.send(message)
-        except (can.CanError, OSError) as exc:
-            self._bus_failed(f"send of {name}", exc)
-            return
-        self.stats.sent += 1
 
     def _receive_all(
         self, limit: int = 256, first: Any = None
@@ -438,7 +449,7 @@ class CanBridge(BackgroundService):
         return self
 
 
-class CanHandClient:
+class CanHandClient(_CanNode):
     """The controller's side: send targets, grasps, stop/cancel/reset and heartbeats; read the
     bridge's status frames.
 
@@ -489,18 +500,6 @@ class CanHandClient:
                 f"CAN {operation} failed on {_bus_name(self.bus)}: {type(exc).__name__}: {exc}"
             )
             logger.error("controller: %s", self.fault_reason)
-
-    def _send(self, name: str, signals: dict[str, float]) -> None:
-        import can
-
-        arbitration_id, data = encode_frame(name, signals)
-        message = can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False)
-        try:
-            self.bus.send(message)
-        except (can.CanError, OSError) as exc:
-            self._bus_failed(f"send of {name}", exc)
-            return
-        self.stats.sent += 1
 
     def set_positions_rad(self, rad: ArrayLike) -> None:
         """Send joint angle targets, rad (thumb, mrl, index), clipped to the frame's ranges."""

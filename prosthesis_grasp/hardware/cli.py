@@ -191,7 +191,7 @@ def _episodes(session: Any, args: argparse.Namespace) -> int:
         s = run.stats
         print(
             f"episode {k + 1}/{args.episodes}  {run.object:<14} seed {run.seed}: {run.outcome} "
-            f"({s.cycles} cycles, {s.overruns} overruns, end-to-end p99 "
+            f"({s.cycles} cycles, {s.overruns} overruns, loop p99 "
             f"{s.end_to_end.p99 * 1e3:.2f} ms)"
         )
         successes += run.is_success
@@ -211,7 +211,10 @@ def _report_run(session: Any, stats: Any, duration: float) -> None:
     for name, s in stats.stages.items():
         print(f"  {name:<11} median {s.median * 1e3:7.3f} ms   p99 {s.p99 * 1e3:7.3f} ms")
     e = stats.end_to_end
-    print(f"  end-to-end  median {e.median * 1e3:7.3f} ms   p99 {e.p99 * 1e3:7.3f} ms")
+    print(
+        f"  loop        median {e.median * 1e3:7.3f} ms   p99 {e.p99 * 1e3:7.3f} ms "
+        "(release -> driver)"
+    )
     if session.trigger is not None:
         for ev in session.trigger.events:
             print(

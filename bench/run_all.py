@@ -93,8 +93,9 @@ BENCHES: tuple[Bench, ...] = (
     Bench(
         "bridge",
         "bridge.py",
-        ("--duration", "15", "--baseline", "10"),
-        "50 Hz loop latency through the CAN bridge against an in-process plant",
+        ("--policy", "shipped", "--duration", "60", "--baseline", "20"),
+        "50 Hz loop latency with the shipped policy through the CAN bridge against an "
+        "in-process plant",
         (r"p99", r"ratio", r"overrun"),
     ),
     Bench(

@@ -71,21 +71,26 @@ def main() -> None:
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
+    from prosthesis_grasp.envs import CONTRACT_FILE, ObservationContract
+    from prosthesis_grasp.hands import get_hand
     from prosthesis_grasp.policies.loading import load_policy
     from prosthesis_grasp.training.config import load_config
     from prosthesis_grasp.training.train import build_model
 
     obs_space, act_space = _spaces(args.points)
+    config = load_config("mia_grasp", overrides={"n_envs": 1, "n_steps": 64, "batch_size": 64})
+    n_imagined = int(config.env_kwargs.get("n_imagined", 64))
+    n_observed = args.points - n_imagined
     rng = np.random.default_rng(0)
+    # The contract's layout: observed rows ([1, 0]) first, then imagined ones ([0, 1]).
+    labels = np.eye(2)[(np.arange(args.points) >= n_observed).astype(int)]
     obs = {
-        "points": np.concatenate(
-            [rng.normal(0, 0.05, (args.points, 3)), np.eye(2)[rng.integers(0, 2, args.points)]],
-            axis=1,
-        ).astype(np.float32),
+        "points": np.concatenate([rng.normal(0, 0.05, (args.points, 3)), labels], axis=1).astype(
+            np.float32
+        ),
         "proprio": rng.uniform(-1, 1, 6).astype(np.float32),
         "task": rng.normal(size=7).astype(np.float32),
     }
-    config = load_config("mia_grasp", overrides={"n_envs": 1, "n_steps": 64, "batch_size": 64})
     venv = VecNormalize(
         DummyVecEnv([lambda: _SpaceEnv(obs_space, act_space)]),
         norm_obs_keys=list(config.norm_obs_keys),
@@ -99,6 +104,14 @@ def main() -> None:
         (Path(folder) / "config.yaml").write_text(
             yaml.safe_dump({config.env_id: config.to_dict()}), encoding="utf-8"
         )
+        # The observation contract of this model's cloud: the config's imagined points, the
+        # rest observed (the config itself names the shipped 256 + 64).
+        ObservationContract.for_env(
+            get_hand("mia_right"),
+            n_observed,
+            n_imagined,
+            float(config.env_kwargs.get("control_hz", 20.0)),
+        ).save(Path(folder) / CONTRACT_FILE)
         loaded = load_policy(folder)
 
     state_space = gym.spaces.Dict({"proprio": obs_space["proprio"], "task": obs_space["task"]})

@@ -63,23 +63,11 @@ def report(title: str, stats: LoopStats, total: LatencyStats) -> None:
     print(f"  {'end-to-end':<22} {_ms(total)}   max {total.max * 1e3:.3f} ms")
 
 
-def _pause(session: BridgeSession, paused: bool) -> None:
-    """Latch the bridge in its hold (stop) for a baseline run, or release it (reset): a latched
-    bridge supervises neither its watchdog nor the controller's heartbeat."""
-    from prosthesis_grasp.hardware.safety import Fault
-
-    safe = session.bridge.safe
-    (session.client.stop if paused else session.client.reset)()
-    deadline = time.monotonic() + 1.0
-    while bool(safe.faults & Fault.STOPPED) != paused and time.monotonic() < deadline:
-        session.client.service()
-        time.sleep(0.002)
-
-
 def baseline_run(session: BridgeSession, duration: float, gc_control: bool) -> LoopStats:
     """The same stages, the driver stage writing the targets into the plant in-process (the
     bridge paused meanwhile, and left paused)."""
-    _pause(session, True)
+    if not session.bridge.safe.latched:
+        session.pause()
     stages = session.stages()
     stages[-1] = ("driver", session.plant.set_position_targets_rad)
     loop = RealtimeLoop(
@@ -159,7 +147,7 @@ def main() -> None:
             # the loop's own collection finds little to do once the bridge is live.
             gc.collect()
             gc.freeze()
-        _pause(session, False)
+        session.resume()
         full = session.run(args.duration, probe=True, gc_control=gc_control)
         received = session.delivery_times()
         sent = session.probe_send_times()

@@ -190,16 +190,8 @@ class EnvFacts:
 
     @classmethod
     def for_contract(cls, spec: HandSpec, contract: ObservationContract) -> EnvFacts:
-        """The facts of a contract: its control period and spaces, one velocity per motor."""
-        from gymnasium import spaces
-
-        n = len(spec.motors)
-        return cls(
-            spec,
-            1.0 / contract.control_hz,
-            spaces.Box(-1.0, 1.0, (n,), np.float32),
-            contract.space(),
-        )
+        """The facts of a contract: its control period, action and observation spaces."""
+        return cls(spec, contract.control_dt, contract.action_space(), contract.space())
 
 
 class AgentPolicy:

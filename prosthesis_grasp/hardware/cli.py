@@ -173,7 +173,7 @@ def _bridge(args: argparse.Namespace) -> int:
             if args.episodes is not None:
                 return _episodes(session, args)
             stats = session.run(args.duration)
-            _report_run(session, stats, args.duration)
+            _report_run(session, stats)
             return _exit(session, stats)
     except KeyboardInterrupt:
         # Ctrl-C while the session was being built or closed; the loop itself reports below.
@@ -203,7 +203,7 @@ def _episodes(session: Any, args: argparse.Namespace) -> int:
     return 0
 
 
-def _report_run(session: Any, stats: Any, duration: float) -> None:
+def _report_run(session: Any, stats: Any) -> None:
     print(
         f"{stats.cycles} cycles at {session.rate_hz:g} Hz, {stats.overruns} overruns, "
         f"{stats.skipped} skipped releases"
@@ -235,7 +235,6 @@ def _report_run(session: Any, stats: Any, duration: float) -> None:
     print(line)
     if session.plant is not None and session.plant.outcome is not None:
         print(f"  episode outcome: {session.plant.outcome.get('outcome')}")
-    del duration
 
 
 def _exit(session: Any, stats: Any) -> int:

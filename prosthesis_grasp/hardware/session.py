@@ -576,8 +576,7 @@ class BridgeSession:
                 f"the bridge is latched ({safe.faults!r}): it refuses motion until a reset, so "
                 f"no episode can begin; {safe.fault_reason or ''}"
             )
-        self.client.stop()
-        self._await(lambda: bool(safe.faults & Fault.STOPPED), "latch the stop")
+        self.pause()
         options = {"object": object_name} if object_name is not None else None
         _, info = self.plant.begin_episode(seed=seed, options=options)
         self._dry_cycle()
@@ -587,9 +586,28 @@ class BridgeSession:
         if self.trigger is not None:
             self.trigger.reset(self._trigger_rng.spawn(1)[0])
         self._begin_run_state()
-        self.client.reset()
-        self._await(lambda: not safe.latched, "clear its latches on the reset")
+        self.resume()
         return str(info.get("object", object_name))
+
+    def pause(self) -> None:
+        """Hold the hand through the bridge (the stop command) and wait for the latch: a
+        latched bridge supervises neither its watchdog nor the controller's heartbeat, so the
+        controller may then do slow work (an env reset, a garbage collection).
+
+        Raises:
+            HardwareError: the bridge does not latch within 1 s.
+        """
+        self.client.stop()
+        self._await(lambda: bool(self.bridge.safe.faults & Fault.STOPPED), "latch the stop")
+
+    def resume(self) -> None:
+        """Release the bridge (the reset command) and wait until it clears its latches.
+
+        Raises:
+            HardwareError: the latches stay set for 1 s.
+        """
+        self.client.reset()
+        self._await(lambda: not self.bridge.safe.latched, "clear its latches on the reset")
 
     def _await(self, condition: Callable[[], bool], what: str, timeout_s: float = 1.0) -> None:
         """Service the client (its heartbeat) until ``condition()`` holds.

@@ -1,7 +1,7 @@
 # Two commands do all set-up on a fresh machine: `make demo` and `make test`.
 # Each creates .venv when missing, installs torch first (CPU build by default; override
-# TORCH_SPEC for a GPU build), then the package with its dev extra at the exact versions of
-# constraints.txt, then the system libraries. `make lock` rewrites constraints.txt from .venv.
+# TORCH_SPEC for a GPU build), then the package with its dev and ray extras at the exact versions
+# of constraints.txt, then the system libraries. `make lock` rewrites constraints.txt from .venv.
 
 SHELL := /bin/bash
 PYTHON ?= python3
@@ -25,7 +25,7 @@ $(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install --quiet --constraint $(LOCK) pip
 	$(PIP) install --quiet "$(TORCH_SPEC)"
-	$(PIP) install --quiet --constraint $(LOCK) -e ".[dev]"
+	$(PIP) install --quiet --constraint $(LOCK) -e ".[dev,ray]"
 	@touch $(STAMP)
 
 # Rewrite the lock from what .venv holds (after changing a dependency in pyproject.toml).

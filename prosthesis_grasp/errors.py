@@ -11,10 +11,12 @@ code written against the standard library keeps working.
 from __future__ import annotations
 
 __all__ = [
+    "ClusterError",
     "ConfigError",
     "DataFormatError",
     "HardwareError",
     "MeshError",
+    "MissingExtraError",
     "ModelError",
     "ObservationMismatchError",
     "ProsthesisGraspError",
@@ -84,3 +86,12 @@ class ProtocolError(ProsthesisGraspError, ValueError):
 
 class SafetyError(ProsthesisGraspError):
     """A safety limit was hit and the requested action was refused."""
+
+
+class MissingExtraError(ProsthesisGraspError, ImportError):
+    """An optional dependency is not installed; the message names the extra to install."""
+
+
+class ClusterError(ProsthesisGraspError, ConnectionError):
+    """A compute cluster (Ray) cannot be reached, lacks the resources asked for, or lost a
+    worker; names the address and what to check."""

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
-from prosthesis_grasp.errors import ConfigError, MeshError, UnknownNameError
+from prosthesis_grasp.errors import MeshError, MissingExtraError, UnknownNameError
 from prosthesis_grasp.objects.assets import ObjectAssets
 from prosthesis_grasp.objects.decompose import CoacdParams
 from prosthesis_grasp.objects.mesh_import import import_mesh
@@ -85,10 +85,6 @@ YCB_CATEGORIES: dict[str, str] = {
 }
 
 _FILE = re.compile(r"^(\d{3}(?:-[a-z])?)_([a-z0-9_]+)\.stl$")
-
-
-class MissingExtraError(ConfigError):
-    """An optional dependency is not installed; the message names the extra to install."""
 
 
 def ycb_folder() -> Path:

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from prosthesis_grasp._checks import check_positive
-from prosthesis_grasp.errors import HardwareError, ProsthesisGraspError
+from prosthesis_grasp.errors import HardwareError, MissingExtraError
 from prosthesis_grasp.perception.cloud import depth_to_points
 from prosthesis_grasp.perception.intrinsics import Intrinsics
 from prosthesis_grasp.perception.processing import (
@@ -30,10 +30,6 @@ from prosthesis_grasp.perception.processing import (
 from prosthesis_grasp.transforms import Pose
 
 __all__ = ["MissingExtraError", "RealSenseCamera", "process_depth_image"]
-
-
-class MissingExtraError(ProsthesisGraspError, ImportError):
-    """An optional dependency is not installed; the message names the extra to install."""
 
 
 def _import_realsense() -> ModuleType:

@@ -68,7 +68,17 @@ def _train(args: argparse.Namespace) -> int:
     if args.n_envs is not None:
         overrides["n_envs"] = args.n_envs
     if args.vec_env is not None:
+        if args.ray is not None:
+            raise ConfigError(
+                f"give --ray or --vec-env, not both; got --ray {args.ray} and --vec-env "
+                f"{args.vec_env} (with --ray the envs are Ray actors)"
+            )
         overrides["vec_env"] = args.vec_env
+    if args.workers is not None and args.ray is None:
+        raise ConfigError(
+            f"--workers {args.workers} sets the Ray actors and needs --ray; a local run sets "
+            "its envs with --n-envs and --vec-env"
+        )
     config = load_config(args.config, env_id=args.env, overrides=overrides)
     with _log_progress(args.verbose):
         result = train(
@@ -81,6 +91,8 @@ def _train(args: argparse.Namespace) -> int:
             progress_bar=not args.no_progress_bar and sys.stderr.isatty(),
             eval_episodes=args.eval_episodes,
             argv=list(sys.argv),
+            ray_address=args.ray,
+            workers=args.workers,
         )
     print(
         f"trained {result.timesteps} steps in {result.wall_time_s:.1f} s; run directory "
@@ -134,7 +146,8 @@ def _eval(args: argparse.Namespace) -> int:
         "env_overrides": _env_overrides(args),
         "env_id": args.env_id,
         "objects": args.objects,
-        "workers": args.workers,
+        "workers": args.workers if args.workers is not None or args.ray else DEFAULT_WORKERS,
+        "ray_address": args.ray,
     }
     if args.compare is not None:
         if args.policy is not None or args.baseline is not None:
@@ -189,6 +202,16 @@ def _names(text: str) -> list[str]:
     return [v.strip() for v in text.split(",") if v.strip()]
 
 
+def _add_ray_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--ray",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Ray cluster: local (start Ray here), auto (the cluster `ray start` "
+        "runs on this node), HOST:PORT or ray://HOST:PORT (needs the 'ray' extra)",
+    )
+
+
 def _add_agent_options(
     parser: argparse.ArgumentParser,
     episodes: int | None,
@@ -229,6 +252,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--vec-env", choices=("dummy", "subproc"), default=None, help="vectorised env kind"
     )
     train.add_argument("--out", type=Path, default=None, help="run directory (default runs/...)")
+    _add_ray_option(train)
+    train.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="with --ray: Ray actors holding the envs (default: the cluster's CPUs, at most "
+        "n_envs)",
+    )
     train.add_argument(
         "--resume", type=Path, default=None, help="run directory or checkpoint .zip to resume"
     )
@@ -276,9 +307,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     evaluate.add_argument(
         "--workers",
         type=int,
-        default=DEFAULT_WORKERS,
-        help=f"worker processes running the episodes (default {DEFAULT_WORKERS})",
+        default=None,
+        help=f"worker processes running the episodes (default {DEFAULT_WORKERS}; with --ray, "
+        "Ray actors, default the cluster's CPUs)",
     )
+    _add_ray_option(evaluate)
     evaluate.add_argument(
         "--compare",
         nargs=2,

@@ -23,6 +23,7 @@ with the episodes of a shorter one.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import logging
@@ -30,7 +31,7 @@ import math
 import multiprocessing
 import time
 import zlib
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Generator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -491,31 +492,51 @@ def run_plan(
     env_kwargs: Mapping[str, Any],
     plan: Sequence[PlannedEpisode],
     *,
-    workers: int = 1,
+    workers: int | None = 1,
     torch_threads: int = 1,
     max_steps: int = 10_000,
     description: str = "episodes",
     env: Any = None,
     agent: Agent | None = None,
+    ray_address: str | None = None,
 ) -> list[EpisodeRecord]:
     """Run the plan with ``spec``'s agent on ``workers`` processes; return records in plan order.
 
-    With one worker the episodes run in this process. With more, each episode is a task of a
-    pool of spawned processes (a forked MuJoCo GL context is not usable; the environment,
-    ``MUJOCO_GL`` included, is inherited), each building its own env and agent on its first
-    episode; the records are put back into plan order, so the result equals a serial run's.
-    A progress bar (on a terminal) advances as episodes finish; each is logged at ``INFO``.
-    ``env`` (one worker only) is an env built with these settings to run in, left open, and
-    ``agent`` the agent ``spec`` builds, already built.
+    With one worker and no Ray the episodes run in this process. With more, each episode is a
+    task of a pool of spawned processes (a forked MuJoCo GL context is not usable; the
+    environment, ``MUJOCO_GL`` included, is inherited), each building its own env and agent on
+    its first episode. With ``ray_address`` the workers are Ray actors on that cluster instead
+    (see :func:`~prosthesis_grasp.training.cluster.ray_episodes`; ``workers`` ``None``: one per
+    CPU of the cluster). Either way the records are
+    put back into plan order, so the result equals a serial run's. A progress bar (on a
+    terminal) advances as episodes finish; each is logged at ``INFO``. ``env`` (one local
+    worker only) is an env built with these settings to run in, left open, and ``agent`` the
+    agent ``spec`` builds, already built.
 
     Raises:
-        ConfigError: ``workers`` not a positive integer, or an empty plan.
+        ConfigError: ``workers`` not a positive integer, an empty plan, or a bad Ray address.
+        ClusterError: the Ray cluster cannot be reached or lost a worker.
         DataFormatError: see :func:`run_episodes`.
     """
-    _positive("workers", workers)
+    if workers is not None or ray_address is None:
+        _positive("workers", workers)
     _positive("max_steps", max_steps)
     if not plan:
         raise ConfigError("the evaluation plan holds no episodes")
+    if ray_address is not None:
+        from prosthesis_grasp.training.cluster import ray_cluster, ray_episodes
+
+        with ray_cluster(ray_address):
+            finished = ray_episodes(
+                spec,
+                env_id,
+                env_kwargs,
+                plan,
+                workers=workers,
+                torch_threads=torch_threads,
+                max_steps=max_steps,
+            )
+            return _collect(finished, len(plan), description)
     if workers == 1:
         if spec.kind == "ppo":
             import torch
@@ -529,28 +550,55 @@ def run_plan(
         finally:
             if own:
                 run_env.close()
-    records: list[EpisodeRecord | None] = [None] * len(plan)
+    assert workers is not None
+    finished = _pool_episodes(spec, env_id, env_kwargs, plan, workers, torch_threads, max_steps)
+    return _collect(finished, len(plan), description)
+
+
+def _pool_episodes(
+    spec: AgentSpec,
+    env_id: str,
+    env_kwargs: Mapping[str, Any],
+    plan: Sequence[PlannedEpisode],
+    workers: int,
+    torch_threads: int,
+    max_steps: int,
+) -> Generator[tuple[int, EpisodeRecord], None, None]:
+    """Yield ``(plan index, record)`` as a pool of spawned processes finishes the episodes; the
+    pool's pending episodes are cancelled when the iterator is closed early."""
     context = multiprocessing.get_context("spawn")
-    with (
-        ProcessPoolExecutor(
-            max_workers=min(workers, len(plan)),
-            mp_context=context,
-            initializer=_worker_start,
-            initargs=(spec, env_id, dict(env_kwargs), torch_threads, max_steps),
-        ) as pool,
-        tqdm(total=len(plan), desc=description, unit="episode", disable=None) as bar,
-    ):
+    with ProcessPoolExecutor(
+        max_workers=min(workers, len(plan)),
+        mp_context=context,
+        initializer=_worker_start,
+        initargs=(spec, env_id, dict(env_kwargs), torch_threads, max_steps),
+    ) as pool:
         futures = {pool.submit(_worker_episode, planned): i for i, planned in enumerate(plan)}
         try:
             for future in as_completed(futures):
-                record = future.result()
-                records[futures[future]] = record
-                _log_record(record)
-                bar.update(1)
-        except BaseException:
+                yield futures[future], future.result()
+        finally:
             for future in futures:
                 future.cancel()
-            raise
+
+
+def _collect(
+    finished: Generator[tuple[int, EpisodeRecord], None, None], n: int, description: str
+) -> list[EpisodeRecord]:
+    """Put the records ``finished`` yields (in any order) back into plan order, logging each and
+    advancing a progress bar; the iterator is closed on an error (its workers stop)."""
+    records: list[EpisodeRecord | None] = [None] * n
+    with (
+        contextlib.closing(finished),
+        tqdm(total=n, desc=description, unit="episode", disable=None) as bar,
+    ):
+        for index, record in finished:
+            records[index] = record
+            _log_record(record)
+            bar.update(1)
+    missing = [i for i, r in enumerate(records) if r is None]
+    if missing:
+        raise DataFormatError(f"the workers returned no record of planned episodes {missing}")
     return [r for r in records if r is not None]
 
 
@@ -807,7 +855,8 @@ def evaluate(
     env_overrides: Mapping[str, Any] | None = None,
     env_id: str | None = None,
     objects: Sequence[str] | None = None,
-    workers: int = 1,
+    workers: int | None = 1,
+    ray_address: str | None = None,
 ) -> EvalResult:
     """Evaluate a trained policy, the shipped policy, or a scripted baseline; write the outputs.
 
@@ -832,18 +881,32 @@ def evaluate(
             a policy always runs on its own run's env id.
         objects: the plan's objects, a subset of the split's (default: all of them, in the
             env's order).
-        workers: worker processes (1: this process).
+        workers: worker processes (1: this process), or Ray actors with ``ray_address``
+            (``None``: as many as the cluster has CPUs; Ray only).
+        ray_address: run the episodes on this Ray cluster (``local``, ``auto``, ``HOST:PORT``
+            or ``ray://HOST:PORT``; see :mod:`~prosthesis_grasp.training.cluster`); the records
+            are those of a local run.
 
     Raises:
         ConfigError: both a policy and a baseline given, or bad counts.
         UnknownNameError: unknown split or baseline, or an object not in the split.
         PolicyNotFoundError: no policy at ``policy`` (or none shipped yet).
+        MissingExtraError: ``ray_address`` without Ray installed.
+        ClusterError: the Ray cluster cannot be reached or lost a worker.
     """
     from prosthesis_grasp.policies.baselines import BASELINES
     from prosthesis_grasp.policies.loading import load_policy
 
     check_choice("split", split, SPLITS)
-    _positive("workers", workers)
+    if workers is None and ray_address is None:
+        raise ConfigError("workers None (one per CPU of the cluster) needs a Ray address")
+    if workers is not None:
+        _positive("workers", workers)
+    if ray_address is not None:
+        from prosthesis_grasp.training.cluster import import_ray, parse_ray_address
+
+        parse_ray_address(ray_address)
+        import_ray()
     _check_counts(episodes, episodes_per_object, seeds)
     if policy is not None and baseline is not None:
         raise ConfigError(
@@ -888,7 +951,7 @@ def evaluate(
             seeds=seeds,
         )
         logger.info("evaluating %s on %d %s episodes (%s)", name, len(plan), split, env_kwargs)
-        if workers > 1:
+        if ray_address is not None or (workers or 1) > 1:
             # The workers build their own envs; this one only listed the split's objects.
             env.close()
             env = None
@@ -901,6 +964,7 @@ def evaluate(
             workers=workers,
             torch_threads=config.torch_threads,
             description=f"eval {name} {split}",
+            ray_address=ray_address,
             env=env,
             agent=loaded if baseline is None and env is not None else None,
         )
@@ -930,7 +994,7 @@ def evaluate(
         "git": git_info(),
     }
     files = write_eval_outputs(Path(out), meta, records, summary, monitor_dir=monitor_dir)
-    meta_with_time = {**meta, "wall_time_s": wall, "workers": workers}
+    meta_with_time = {**meta, "wall_time_s": wall, "workers": workers, "ray": ray_address}
     return EvalResult(meta=meta_with_time, records=records, summary=summary, files=files)
 
 

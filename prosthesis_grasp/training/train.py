@@ -22,6 +22,7 @@ same ``--out``; once PPO has begun, the directory and its checkpoints stay for `
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import re
@@ -45,7 +46,7 @@ from prosthesis_grasp.policies.loading import (
 )
 from prosthesis_grasp.training.config import TrainConfig, load_config
 from prosthesis_grasp.training.provenance import git_info, library_versions
-from prosthesis_grasp.training.vec import make_vec_env
+from prosthesis_grasp.training.vec import env_factories, make_vec_env
 
 __all__ = ["RUN_FILES", "TrainResult", "build_model", "new_run_dir", "train", "write_contract"]
 
@@ -246,8 +247,16 @@ def train(
     eval_episodes: int | None = None,
     runs_root: Path = Path("runs"),
     argv: list[str] | None = None,
+    ray_address: str | None = None,
+    workers: int | None = None,
 ) -> TrainResult:
     """Train PPO for ``timesteps`` env steps in total and fill a run directory.
+
+    With ``ray_address`` the rollout envs run as Ray actors on that cluster
+    (:class:`~prosthesis_grasp.training.cluster.RayVecEnv`, in place of the config's
+    ``vec_env``) and the final evaluation's episodes as Ray tasks; the learner, the warm start,
+    the checkpoints and the run directory stay on this machine, as in a local run. The backend
+    is recorded in ``args.json``, not in the config, so a run may be resumed on either.
 
     Args:
         config: the run's config (``n_envs``, ``vec_env`` and the rest).
@@ -263,19 +272,84 @@ def train(
             ``config.eval_episodes``; 0 skips it).
         runs_root: where a default run directory goes.
         argv: the command line to record (default ``sys.argv``).
+        ray_address: a Ray cluster to run the envs on (``local``, ``auto``, ``HOST:PORT``,
+            ``ray://HOST:PORT``); ``None`` runs them here.
+        workers: Ray actors holding the ``n_envs`` envs (default: the cluster's CPUs, at most
+            ``n_envs``); only with ``ray_address``.
 
     Raises:
-        ConfigError: bad step count, an ``out`` that is a file or a non-empty folder, or a
-            config that differs from the resumed run's.
+        ConfigError: bad step count, an ``out`` that is a file or a non-empty folder, a config
+            that differs from the resumed run's, ``workers`` without ``ray_address`` or above
+            ``n_envs``, or a bad Ray address.
         PolicyNotFoundError: nothing to resume from.
+        MissingExtraError: ``ray_address`` without Ray installed.
+        ClusterError: the Ray cluster cannot be reached, lacks the CPUs or lost a worker.
     """
+    if isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1:
+        raise ConfigError(f"timesteps must be a positive integer; got {timesteps!r}")
+    if ray_address is None:
+        if workers is not None:
+            raise ConfigError(
+                f"workers ({workers!r}) sets the Ray actors and needs a Ray address; a local "
+                "run sets its envs with n_envs and vec_env"
+            )
+    else:
+        from prosthesis_grasp.training.cluster import import_ray, parse_ray_address
+
+        parse_ray_address(ray_address)
+        import_ray()
+        if workers is not None and not (
+            isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1
+        ):
+            raise ConfigError(f"workers must be a positive integer; got {workers!r}")
+        if workers is not None and workers > config.n_envs:
+            raise ConfigError(
+                f"{workers} Ray workers for {config.n_envs} envs (n_envs): give --workers "
+                f"{config.n_envs} or fewer, or raise n_envs"
+            )
+    with contextlib.ExitStack() as stack:
+        ray_workers: int | None = None
+        if ray_address is not None:
+            from prosthesis_grasp.training.cluster import ray_cluster
+
+            ray = stack.enter_context(ray_cluster(ray_address))
+            cpus = int(ray.cluster_resources().get("CPU", 1))
+            ray_workers = workers if workers is not None else max(1, min(config.n_envs, cpus))
+        return _train_run(
+            config,
+            timesteps,
+            seed,
+            out,
+            resume=resume,
+            progress_bar=progress_bar,
+            eval_episodes=eval_episodes,
+            runs_root=runs_root,
+            argv=argv,
+            ray_address=ray_address,
+            ray_workers=ray_workers,
+        )
+
+
+def _train_run(
+    config: TrainConfig,
+    timesteps: int,
+    seed: int,
+    out: Path | None,
+    *,
+    resume: Path | None,
+    progress_bar: bool,
+    eval_episodes: int | None,
+    runs_root: Path,
+    argv: list[str] | None,
+    ray_address: str | None,
+    ray_workers: int | None,
+) -> TrainResult:
+    """:func:`train` once its arguments are checked (and Ray, if asked for, is connected)."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CheckpointCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
-    if isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1:
-        raise ConfigError(f"timesteps must be a positive integer; got {timesteps!r}")
     checkpoint = norm_checkpoint = None
     fresh: _FreshRunDir | None = None
     if resume is not None:
@@ -293,7 +367,8 @@ def train(
         "timesteps": timesteps,
         "seed": seed,
         "n_envs": config.n_envs,
-        "vec_env": config.vec_env,
+        "vec_env": "ray" if ray_address is not None else config.vec_env,
+        "ray": None if ray_address is None else {"address": ray_address, "workers": ray_workers},
         "resume": None if checkpoint is None else str(checkpoint),
         "argv": list(sys.argv if argv is None else argv),
         "versions": library_versions(),
@@ -312,14 +387,8 @@ def train(
         if fresh is not None or not (run_dir / CONTRACT_FILE).is_file():
             # Beside the config from the start: the checkpoints carry it too.
             write_contract(run_dir, config)
-        venv = make_vec_env(
-            config.env_id,
-            config.env_kwargs,
-            config.n_envs,
-            config.vec_env,
-            run_dir / "monitor",
-            append=checkpoint is not None,
-            variants=config.env_variants,
+        venv = _training_envs(
+            config, run_dir / "monitor", append=checkpoint is not None, ray_workers=ray_workers
         )
         try:
             if config.normalize:
@@ -408,8 +477,33 @@ def train(
             seeds=config.eval_seeds,
             base_seed=seed,
             objects=_eval_objects(n_eval),
+            workers=ray_workers or 1,
+            ray_address=ray_address,
         )
     return TrainResult(run_dir=run_dir, timesteps=done, wall_time_s=wall)
+
+
+def _training_envs(
+    config: TrainConfig, monitor_dir: Path, *, append: bool, ray_workers: int | None
+) -> Any:
+    """The run's ``n_envs`` envs: the config's ``vec_env`` here, or ``ray_workers`` Ray actors
+    (whose episode logs the driver writes to ``monitor_dir``)."""
+    if ray_workers is None:
+        return make_vec_env(
+            config.env_id,
+            config.env_kwargs,
+            config.n_envs,
+            config.vec_env,
+            monitor_dir,
+            append=append,
+            variants=config.env_variants,
+        )
+    from prosthesis_grasp.training.cluster import RayVecEnv
+
+    factories = env_factories(
+        config.env_id, config.env_kwargs, config.n_envs, None, variants=config.env_variants
+    )
+    return RayVecEnv(factories, ray_workers, episode_log_dir=monitor_dir, append=append)
 
 
 def _eval_objects(episodes: int) -> list[str] | None:

@@ -1,4 +1,5 @@
-"""Building single and vectorised environments for training and evaluation (Dummy / Subproc)."""
+"""Building single and vectorised environments for training and evaluation (Dummy / Subproc;
+Ray actors in :mod:`~prosthesis_grasp.training.cluster`)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import gymnasium as gym
 from prosthesis_grasp._checks import check_choice
 from prosthesis_grasp.training.config import VEC_ENVS, check_env_kwargs
 
-__all__ = ["MONITOR_KEYWORDS", "EnvFactory", "make_single_env", "make_vec_env"]
+__all__ = ["MONITOR_KEYWORDS", "EnvFactory", "env_factories", "make_single_env", "make_vec_env"]
 
 #: Keys of the final step's ``info`` that the Monitor wrapper logs per episode.
 MONITOR_KEYWORDS = ("is_success", "outcome")
@@ -95,14 +96,31 @@ def make_vec_env(
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     check_choice("vec_env kind", kind, VEC_ENVS)
-    factories: list[Callable[[], gym.Env]] = []
+    factories: list[Callable[[], gym.Env]] = list(
+        env_factories(env_id, env_kwargs, n_envs, monitor_dir, append=append, variants=variants)
+    )
+    if kind == "subproc":
+        return SubprocVecEnv(factories)
+    return DummyVecEnv(factories)
+
+
+def env_factories(
+    env_id: str,
+    env_kwargs: Mapping[str, Any] | None,
+    n_envs: int,
+    monitor_dir: Path | None = None,
+    *,
+    append: bool = False,
+    variants: Sequence[Mapping[str, Any]] = (),
+) -> list[EnvFactory]:
+    """Return the ``n_envs`` env factories of a vectorised env (see :func:`make_vec_env`; env
+    ``i`` logs its episodes to ``<monitor_dir>/<i>.monitor.csv``, which is created)."""
     if monitor_dir is not None:
         Path(monitor_dir).mkdir(parents=True, exist_ok=True)
+    factories = []
     for rank in range(n_envs):
         monitor_file = None if monitor_dir is None else str(Path(monitor_dir) / str(rank))
         variant = variants[rank % len(variants)] if variants else {}
         kwargs = {**dict(env_kwargs or {}), **variant}
         factories.append(EnvFactory(env_id, kwargs, monitor_file, append))
-    if kind == "subproc":
-        return SubprocVecEnv(factories)
-    return DummyVecEnv(factories)
+    return factories

@@ -127,6 +127,19 @@ BENCHES: tuple[Bench, ...] = (
         (r"^baseline one-box", r"^mean compile", r"^CoACD"),
     ),
     Bench(
+        "scaling",
+        "scaling.py",
+        ("--steps", "300", "--rounds", "3", "--k", "4"),
+        "env throughput on 1 and 2 Ray workers against one process and SubprocVecEnv; Ray's "
+        "per-step overhead; a projection to 64 workers",
+        (
+            r"^\| (single|subproc|ray) ",
+            r"^  (per-step|scaling)",
+            r"^one observation",
+            r"round trip",
+        ),
+    ),
+    Bench(
         "peers",
         "peers.py",
         ("--steps", "500"),

@@ -101,6 +101,19 @@ def test_an_address_nobody_listens_on_is_a_cluster_error() -> None:
         pass
 
 
+def test_auto_without_a_cluster_on_this_node_is_a_cluster_error(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    with (
+        pytest.raises(
+            ClusterError, match=r"cannot join the Ray cluster at 'auto'.*ray start --head"
+        ),
+        ray_cluster("auto"),
+    ):
+        pass
+
+
 def test_without_ray_installed_the_error_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setitem(sys.modules, "ray", None)
     with pytest.raises(MissingExtraError, match=r"pip install 'prosthesis_grasp\[ray\]'"):
@@ -205,6 +218,14 @@ def test_workers_the_cluster_cannot_hold_time_out_with_the_cluster_s_cpus(
         rf"cluster has {cpus} CPUs in total",
     ):
         RayVecEnv(factories, cpus + 1, ready_timeout_s=3.0)
+
+
+def test_an_env_that_fails_to_build_on_a_worker_raises_its_own_error(ray: ModuleType) -> None:
+    factories = env_factories(ENV_ID, {**ENV_KWARGS, "n_points": -3}, 1, None)
+    # The env's own error, as a local build raises it (not Ray's wrapper of it).
+    with pytest.raises(ConfigError) as raised:
+        RayVecEnv(factories, 1)
+    assert str(raised.value) == "observed point count must be an integer >= 1; got -3"
 
 
 def test_more_workers_than_envs_is_refused(ray: ModuleType) -> None:

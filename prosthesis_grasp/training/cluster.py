@@ -44,7 +44,12 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv
 
 from prosthesis_grasp._paths import CACHE_DIR_ENV, DATA_DIR_ENV
-from prosthesis_grasp.errors import ClusterError, ConfigError, MissingExtraError
+from prosthesis_grasp.errors import (
+    ClusterError,
+    ConfigError,
+    MissingExtraError,
+    ProsthesisGraspError,
+)
 
 __all__ = [
     "CPUS_PER_WORKER",
@@ -202,21 +207,46 @@ def _start_actors(
             f"each needs {CPUS_PER_WORKER:g} CPU and the cluster has {total:g} CPUs in total: "
             "give fewer --workers, add nodes, or allow a longer start-up"
         )
-    ray.get(ready)  # raises an actor's own start-up error (a bad env id, ...)
+    try:
+        _get(ray, ready, "a Ray worker died while starting")  # its own error: a bad env id, ...
+    except BaseException:
+        for actor in actors:
+            ray.kill(actor)
+        raise
     return actors
+
+
+def _get(ray: ModuleType, refs: Any, died: str) -> Any:
+    """``ray.get(refs)``; the library's own error raised on a worker is re-raised as it is (not
+    inside Ray's wrapper, whose message is the remote traceback), a dead worker is a
+    :class:`ClusterError` starting with ``died``."""
+    try:
+        return ray.get(refs)
+    except ray.exceptions.RayActorError as exc:
+        raise ClusterError(f"{died}: {exc}") from exc
+    except ray.exceptions.RayTaskError as exc:
+        if isinstance(exc.cause, ProsthesisGraspError):
+            raise exc.cause from None
+        raise
 
 
 # ------------------------------------------------------------------------------ rollouts
 class _EnvGroup:
-    """A Ray actor's envs: SB3's ``DummyVecEnv`` of its factories."""
+    """A Ray actor's envs: SB3's ``DummyVecEnv`` of its factories, built by :meth:`ready` (an
+    error raised in a method reaches the driver as its own class, one raised while the actor is
+    created only as Ray's ``ActorDiedError``)."""
 
     def __init__(self, factories: Sequence[Callable[[], Any]]) -> None:
-        from stable_baselines3.common.vec_env import DummyVecEnv
-
-        self.venv = DummyVecEnv(list(factories))
+        self.factories = list(factories)
+        self.venv: Any = None
 
     def ready(self) -> tuple[spaces.Space, spaces.Space, list[float], list[str]]:
-        """The spaces, and each env's Monitor start time and env id (the episode log's header)."""
+        """Build the envs (once); return the spaces, and each env's Monitor start time and env
+        id (the episode log's header)."""
+        if self.venv is None:
+            from stable_baselines3.common.vec_env import DummyVecEnv
+
+            self.venv = DummyVecEnv(self.factories)
         starts = [float(t) for t in self.venv.get_attr("t_start")]
         ids = [str(env.spec.id) if env.spec is not None else "" for env in self.venv.envs]
         return self.venv.observation_space, self.venv.action_space, starts, ids
@@ -342,10 +372,7 @@ class RayVecEnv(VecEnv):
         super().__init__(n_envs, described[0][0], described[0][1])
 
     def _get(self, refs: list[Any]) -> list[Any]:
-        try:
-            return list(self._ray.get(refs))
-        except self._ray.exceptions.RayActorError as exc:
-            raise ClusterError(f"a Ray env worker died: {exc}") from exc
+        return list(_get(self._ray, refs, "a Ray env worker died"))
 
     def _by_block(self, indices: Any) -> list[tuple[int, list[int]]]:
         wanted = list(self._get_indices(indices))
@@ -500,10 +527,7 @@ def ray_episodes(
         while running:
             done, _ = ray.wait(list(running), num_returns=1)
             actor = running.pop(done[0])
-            try:
-                index, record = ray.get(done[0])
-            except ray.exceptions.RayActorError as exc:
-                raise ClusterError(f"a Ray evaluation worker died: {exc}") from exc
+            index, record = _get(ray, done[0], "a Ray evaluation worker died")
             item = next(todo, None)
             if item is not None:
                 running[actor.episode.remote(*item)] = actor

@@ -56,6 +56,7 @@ __all__ = [
     "DEFAULT_READY_TIMEOUT_S",
     "FORWARDED_ENV_VARS",
     "RayVecEnv",
+    "check_workers",
     "import_ray",
     "parse_ray_address",
     "ray_cluster",
@@ -173,7 +174,7 @@ def ray_cluster(address: str) -> Iterator[ModuleType]:
         ray.shutdown()
 
 
-def _check_workers(workers: int, limit: int | None = None, what: str = "") -> int:
+def check_workers(workers: int, limit: int | None = None, what: str = "") -> int:
     """Check ``workers`` is a positive integer (and at most ``limit``, the number of ``what``)."""
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ConfigError(f"workers must be a positive integer; got {workers!r}")
@@ -340,7 +341,7 @@ class RayVecEnv(VecEnv):
                 "not connected to Ray: build a RayVecEnv inside `with ray_cluster(address):`"
             )
         n_envs = len(factories)
-        _check_workers(workers, n_envs, "envs")
+        check_workers(workers, n_envs, "envs")
         bounds = np.linspace(0, n_envs, workers + 1).round().astype(int)
         self._ray = ray
         self.blocks = [_Block(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
@@ -513,7 +514,7 @@ def ray_episodes(
         )
     if workers is None:
         workers = max(1, int(ray.cluster_resources().get("CPU", 1) // CPUS_PER_WORKER))
-    _check_workers(workers)
+    check_workers(workers)
     n_actors = min(workers, len(plan))
     args = (spec, env_id, dict(env_kwargs), torch_threads, max_steps)
     actors = _start_actors(ray, _EpisodeWorker, [args] * n_actors, ready_timeout_s)

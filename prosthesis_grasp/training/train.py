@@ -294,19 +294,12 @@ def train(
                 "run sets its envs with n_envs and vec_env"
             )
     else:
-        from prosthesis_grasp.training.cluster import import_ray, parse_ray_address
+        from prosthesis_grasp.training.cluster import check_workers, import_ray, parse_ray_address
 
         parse_ray_address(ray_address)
         import_ray()
-        if workers is not None and not (
-            isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1
-        ):
-            raise ConfigError(f"workers must be a positive integer; got {workers!r}")
-        if workers is not None and workers > config.n_envs:
-            raise ConfigError(
-                f"{workers} Ray workers for {config.n_envs} envs (n_envs): give --workers "
-                f"{config.n_envs} or fewer, or raise n_envs"
-            )
+        if workers is not None:
+            check_workers(workers, config.n_envs, "envs (n_envs)")
     with contextlib.ExitStack() as stack:
         ray_workers: int | None = None
         if ray_address is not None:

@@ -15,9 +15,11 @@ processes, capped at the cores) against the target >= 0.85 at 2 workers; per-ste
 (wall per vec step / envs per worker) - t_env, as a fraction of t_env, Ray against SubprocVecEnv
 (target: Ray's <= SubprocVecEnv's + 10 % of an env step); the raw round trip of an empty Ray
 actor call and of one observation's payload; the bytes of one observation; the driver's CPU per
-actor call; and a projection to 64 workers built from those measured figures (a worker's vec
-step takes K t_env + the round trip; the driver serves N workers one after the other, so a vec
-step takes at least N times its CPU per actor call).
+actor call; and a projection to 64 workers built from those measured figures (from the
+one-worker layouts, whose worker has a core to itself as on a cluster: a worker's vec step takes
+K t_env + the round trip; the driver serves N workers one after the other, so a vec step takes at
+least N times its CPU per actor call). The load average before and after is printed: the
+figures only mean what they say on a quiet machine.
 
 Run: ``MUJOCO_GL=egl .venv/bin/python bench/scaling.py [--steps 300] [--rounds 3] [--k 4]``
 """
@@ -108,6 +110,7 @@ def main() -> None:
     parser.add_argument("--k", type=int, default=4, help="envs per worker of the batched layouts")
     args = parser.parse_args()
     cores = os.cpu_count() or 1
+    load_before = os.getloadavg()[0]
     config = load_config("mia_grasp")
 
     def factories(n: int) -> list[Callable[[], Any]]:
@@ -145,6 +148,10 @@ def main() -> None:
         for layout in layouts:
             layout.venv.close()
 
+    load_after = os.getloadavg()[0]
+    print(f"load average (1 min): {load_before:.2f} before, {load_after:.2f} after")
+    if load_before > 0.5:
+        print("  the machine was not quiet before the run: the figures carry that load")
     by = {layout.name: layout for layout in layouts}
     t_env = by["single"].vec_step_s
     t_env_k = by[f"dummy x{k}"].per_env_step_s()
@@ -214,13 +221,18 @@ def main() -> None:
 
     # Projection: a worker's vec step = K t_env + the round trip; the driver serves N workers in
     # turn at its measured CPU per actor call, so a vec step lasts at least N times that.
-    print("\nprojection (from the figures above; one CPU per worker, the driver on its own core):")
+    print(
+        "\nprojection (from the one-worker figures above: each worker on its own core, the "
+        "driver on its own core):"
+    )
     proj_rows = []
-    for per_worker, layout_name in ((1, "ray 2x1"), (k, f"ray 2x{k}")):
+    # From the one-worker layouts: a worker alone on its core, as on a cluster (the two-worker
+    # layouts share this machine's two cores with the driver).
+    for per_worker, layout_name in ((1, "ray 1x1"), (k, f"ray 1x{k}")):
         layout = by[layout_name]
         base = t_env if per_worker == 1 else t_env_k
         round_trip = layout.per_env_step_s() * per_worker - per_worker * base
-        driver_per_call = float(np.median(layout.driver_cpu_s)) / layout.workers
+        driver_per_call = float(np.median(layout.driver_cpu_s))
         for n in PROJECTED_WORKERS:
             vec_step = max(per_worker * base + max(round_trip, 0.0), n * driver_per_call)
             rate = n * per_worker / vec_step

@@ -433,6 +433,59 @@ def test_outcome_and_time_to_grasp_reported_at_episode_end(env: gym.Env) -> None
         assert rewards[-1] >= 10.0  # the success bonus
 
 
+def _pooled_direct_fraction(env: gym.Env, agent, seed: int) -> tuple[float, dict]:
+    """The episode's last info, and the visible fraction recomputed from each step's own
+    counts: the latest VIEW_FRAMES steps with a projection, up to the grasp's trigger."""
+    from prosthesis_grasp.envs.visibility import VIEW_FRAMES
+
+    base = env.unwrapped
+    obs, _ = env.reset(seed=seed)
+    probe, pipeline = base._view.probe, base.pipeline
+    steps = []
+    done = False
+    while not done:
+        action, _ = agent.predict(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+        counts = probe.counts(base.data, pipeline.camera_pose(base.data))
+        steps.append((base.episode_time, counts))
+    trigger = info["grasp_trigger_time"]
+    end = trigger if np.isfinite(trigger) else info["episode_time"]
+    kept = [c for t, c in steps if t <= end + 1e-9 and c.projected > 0][-VIEW_FRAMES:]
+    if not kept:
+        return float("nan"), info
+    return sum(c.visible for c in kept) / sum(c.projected for c in kept), info
+
+
+def test_visible_fraction_at_the_grasp_is_the_last_views_pooled(env: gym.Env) -> None:
+    fraction, info = _pooled_direct_fraction(env, make_baseline("close_at_goal", env), seed=1)
+    visible = info["visible_fraction"]
+    assert np.isnan(visible) or 0.0 <= visible <= 1.0
+    assert visible == pytest.approx(fraction, abs=1e-12, nan_ok=True)
+    # The trigger is the closing's start, at or after the goal; the view at or before it.
+    assert info["grasp_trigger_time"] >= env.unwrapped.goal_time - 1e-9
+    if np.isfinite(visible):
+        assert info["visibility_time"] <= info["grasp_trigger_time"] + 1e-9
+    # The same seed, the same fraction (the Ray and parallel evaluations compare records).
+    again = run_episode(env, make_baseline("close_at_goal", env), seed=1)[2]
+    assert again["visible_fraction"] == pytest.approx(visible, abs=0.0, nan_ok=True)
+
+
+def test_visible_fraction_of_an_episode_that_never_closes_is_its_last_views() -> None:
+    class Open:
+        def predict(self, obs, deterministic=True):
+            return np.array([-1.0, -1.0, 0.0], dtype=np.float32), None
+
+    environment = make_env("mia_grasp", objects=["can_01"])
+    try:
+        fraction, info = _pooled_direct_fraction(environment, Open(), seed=3)
+    finally:
+        environment.close()
+    assert np.isnan(info["grasp_trigger_time"])
+    assert np.isfinite(info["visible_fraction"])  # the can is in view as the hand comes
+    assert info["visible_fraction"] == pytest.approx(fraction, abs=1e-12)
+
+
 def test_open_hand_misses_and_never_grasps(env: gym.Env) -> None:
     class Open:
         def predict(self, obs, deterministic=True):

@@ -15,16 +15,20 @@ import numpy as np
 import pytest
 
 from prosthesis_grasp.cli import main
-from prosthesis_grasp.errors import ConfigError, UnknownNameError
+from prosthesis_grasp.errors import ConfigError, DataFormatError, UnknownNameError
 from prosthesis_grasp.objects import Catalog
 from prosthesis_grasp.training.evaluation import (
+    NOT_IN_VIEW,
     EpisodeRecord,
     compare_records,
     evaluate,
+    load_records,
     make_plan,
     pair_records,
     parse_agent_spec,
     plan_seed,
+    run_episodes,
+    summarize,
     write_eval_outputs,
 )
 from prosthesis_grasp.training.report import wilson_interval
@@ -248,7 +252,7 @@ def test_random_baseline_draws_from_the_episode_seed() -> None:
     assert both.actions["a_0"] != both.actions["b_0"]
 
 
-def _record(obj: str, k: int, seed: int, ok: bool) -> EpisodeRecord:
+def _record(obj: str, k: int, seed: int, ok: bool, visible: float = math.nan) -> EpisodeRecord:
     return EpisodeRecord(
         seed_index=0,
         episode=k,
@@ -261,7 +265,114 @@ def _record(obj: str, k: int, seed: int, ok: bool) -> EpisodeRecord:
         time_to_grasp=1.0 if ok else math.nan,
         steps=10,
         episode_return=0.0,
+        visible_fraction=visible,
     )
+
+
+# ------------------------------------------------------------------------------ visibility
+def _visibility_records() -> list[EpisodeRecord]:
+    """Eight episodes: one pair on each boundary of the bins, one unmeasured."""
+    cases = [
+        (0.0, False),
+        (0.2499, True),
+        (0.25, True),
+        (0.4999, False),
+        (0.5, True),
+        (0.75, True),
+        (1.0, False),
+        (math.nan, True),
+    ]
+    return [_record("mug_a", k, k, ok, visible) for k, (visible, ok) in enumerate(cases)]
+
+
+def test_success_by_visible_fraction_bin() -> None:
+    table = summarize(_visibility_records())["by_visibility"]
+    assert list(table) == ["0-25 %", "25-50 %", "50-75 %", "75-100 %", NOT_IN_VIEW]
+    counts = {label: (row["episodes"], row["successes"]) for label, row in table.items()}
+    assert counts == {
+        "0-25 %": (2, 1),  # 0.0 and 0.2499: [0, 0.25)
+        "25-50 %": (2, 1),  # 0.25 and 0.4999
+        "50-75 %": (1, 1),  # 0.5
+        "75-100 %": (2, 1),  # 0.75 and 1.0: [0.75, 1], closed
+        NOT_IN_VIEW: (1, 1),
+    }
+    assert table["0-25 %"]["bounds"] == [0.0, 0.25] and table[NOT_IN_VIEW]["bounds"] is None
+    assert table["0-25 %"]["success_rate"] == 0.5
+    assert table["0-25 %"]["wilson_95"] == pytest.approx(list(wilson_interval(1, 2)))
+    assert table["50-75 %"]["wilson_95"] == pytest.approx(list(wilson_interval(1, 1)))
+    # An empty bin has no rate.
+    empty = summarize([_record("mug_a", 0, 0, True, 0.9)])["by_visibility"]["0-25 %"]
+    assert empty == {
+        "bounds": [0.0, 0.25],
+        "episodes": 0,
+        "successes": 0,
+        "success_rate": None,
+        "wilson_95": None,
+    }
+    stats = summarize(_visibility_records())["visible_fraction"]
+    assert stats["mean"] == pytest.approx((0.2499 + 0.25 + 0.4999 + 0.5 + 0.75 + 1.0) / 7)
+
+
+def test_visible_fraction_in_the_outputs_and_old_records_load_with_nan(tmp_path: Path) -> None:
+    records = _visibility_records()
+    meta = {
+        "policy": "p",
+        "split": "seen",
+        "env_id": "x",
+        "env_kwargs": {},
+        "base_seed": 0,
+        "protocol": {"version": 2, "episodes_per_object": 8},
+    }
+    write_eval_outputs(tmp_path, meta, records, summarize(records))
+    table = (tmp_path / "eval.md").read_text()
+    assert "## By visible fraction" in table
+    assert "| 0-25 % | 2 | 50.0 % | 9.5-90.5 % |" in table
+    assert f"| {NOT_IN_VIEW} | 1 | 100.0 % | 20.7-100.0 % |" in table
+    lines = (tmp_path / "episodes.csv").read_text().splitlines()
+    assert lines[0].split(",")[-1] == "visible_fraction"
+    assert lines[2].split(",")[-1] == "0.2499" and lines[8].split(",")[-1] == ""
+    _, loaded = load_records(tmp_path / "eval.json")
+    assert [r.to_dict() for r in loaded] == [r.to_dict() for r in records]
+    # An eval.json saved before the field existed: its records load, with NaN.
+    data = json.loads((tmp_path / "eval.json").read_text())
+    for row in data["episodes"]:
+        del row["visible_fraction"]
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps(data))
+    _, loaded = load_records(old)
+    assert all(math.isnan(r.visible_fraction) for r in loaded)
+    assert summarize(loaded)["by_visibility"][NOT_IN_VIEW]["episodes"] == 8
+    # A fraction outside [0, 1] is refused, in a saved record as in a new one.
+    data["episodes"][0]["visible_fraction"] = 1.5
+    old.write_text(json.dumps(data))
+    with pytest.raises(DataFormatError, match=r"visible fraction must lie in \[0, 1\]"):
+        load_records(old)
+    with pytest.raises(DataFormatError, match=r"visible fraction must lie in \[0, 1\]"):
+        _record("mug_a", 0, 0, True, -0.1)
+
+
+def test_end_info_visible_fraction_is_optional_and_checked() -> None:
+    from prosthesis_grasp.policies.baselines import RandomBaseline
+
+    # The stand-in env reports no visible fraction: its records hold NaN.
+    env = _ActionEnv()
+    plan = make_plan(["a_0"], episodes_per_object=1)
+    (record,) = run_episodes(env, RandomBaseline(env), plan)
+    assert math.isnan(record.visible_fraction)
+
+    class _Visible(_ActionEnv):
+        value: object = 0.25
+
+        def step(self, action: np.ndarray) -> tuple[dict, float, bool, bool, dict]:
+            obs, reward, done, truncated, info = super().step(action)
+            return obs, reward, done, truncated, {**info, "visible_fraction": self.value}
+
+    visible = _Visible()
+    (record,) = run_episodes(visible, RandomBaseline(visible), plan)
+    assert record.visible_fraction == 0.25
+    visible.value = 2.0
+    with pytest.raises(DataFormatError, match=r"has visible fraction 2.0; it must lie in"):
+        run_episodes(visible, RandomBaseline(visible), plan)
 
 
 def test_unpaired_records_are_refused_naming_the_episode() -> None:

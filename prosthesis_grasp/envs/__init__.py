@@ -3,8 +3,9 @@
 ``MiaGraspEnv`` (``mia_grasp.py``) composes its parts: the simulated user's approach
 (``approach.py``, the ``approach=`` argument), the EMG trigger gate (``gate.py``), the contacts
 (``contacts.py``), rewards and the outcome (``rewards.py``, ``outcome.py``), the observation
-(``observation.py``, its one definition in ``contract.py``: ``env.contract``) and the scene
-(``scene.py``).
+(``observation.py``, its one definition in ``contract.py``: ``env.contract``), the scene
+(``scene.py``) and how much of the object the wrist camera sees before the grasp
+(``visibility.py``, ``info["visible_fraction"]``).
 
 ``prosthesis_grasp.make_env("mia_grasp", **kwargs)`` is a thin alias of
 ``gymnasium.make("prosthesis_grasp/MiaGrasp-v1", **kwargs)``.

@@ -8,7 +8,10 @@ The environment composes its parts along one episode's data flow (``docs/DESIGN.
 - :mod:`~prosthesis_grasp.envs.gate`: the EMG trigger gating the finger motors;
 - :mod:`~prosthesis_grasp.envs.contacts`: the contacts after each step;
 - :mod:`~prosthesis_grasp.envs.outcome`: rewards and the episode's outcome;
-- :mod:`~prosthesis_grasp.envs.observation`: the agent's observation.
+- :mod:`~prosthesis_grasp.envs.observation`: the agent's observation;
+- :mod:`~prosthesis_grasp.envs.visibility`: how much of the object the wrist camera saw in its
+  last looks before the grasp was triggered (``info["visible_fraction"]``), measured once per
+  episode.
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ from prosthesis_grasp.envs.observation import (
 from prosthesis_grasp.envs.outcome import EpisodeJudge
 from prosthesis_grasp.envs.rewards import Outcome, RewardConfig, SuccessConfig
 from prosthesis_grasp.envs.scene import TABLE_HEIGHT, ArmImpedance, CompiledScene, build_scene
+from prosthesis_grasp.envs.visibility import LastView, VisibilityProbe
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.hands import MotorModel, get_hand
 from prosthesis_grasp.objects import Catalog, ObjectSpec
@@ -68,6 +72,12 @@ _END_HOLD_S = 1.0
 _STATE_LIMIT = 1e3
 #: Keys ``reset(options=...)`` accepts.
 RESET_OPTIONS = ("object", "scale")
+#: Mean closure of the finger motors (fraction of each one's flexion range) at which the grasp
+#: counts as triggered for ``info["visible_fraction"]``: the fingers have started to close. The
+#: open hand sits at 0-0.01 and a closing hand passes 0.1 within one or two control steps
+#: (measured on the scripted baselines and the shipped policy), so the step is the closing's
+#: first, not a pre-shape's wobble.
+GRASP_ONSET_CLOSURE = 0.1
 
 
 @dataclass(frozen=True)
@@ -216,7 +226,16 @@ class MiaGraspEnv(gym.Env, EzPickle):
     ## Episode End
     Terminated on success, table collision, drop, instability, cancel, or at the end of the
     trajectory plus 1 s of hold (outcome by :class:`~prosthesis_grasp.envs.rewards.Outcome`).
-    ``info["outcome"]``, ``info["is_success"]``, ``info["time_to_grasp"]`` at the last step.
+    ``info["outcome"]``, ``info["is_success"]``, ``info["time_to_grasp"]`` at the last step,
+    and ``info["visible_fraction"]``: the visible fraction of the object's projected area in the
+    wrist camera (:mod:`~prosthesis_grasp.envs.visibility`), pooled over the latest steps (up to
+    :data:`~prosthesis_grasp.envs.visibility.VIEW_FRAMES`), up to the grasp's trigger, at which
+    the object was in the image: the camera loses it shortly before the hand reaches it. The
+    trigger (``info["grasp_trigger_time"]``, s) is the first step at which the gate lets the
+    fingers close and their mean closure reaches :data:`GRASP_ONSET_CLOSURE`; an episode that
+    never closes uses its last step instead (trigger time NaN). The fraction is NaN when the
+    object was never in view by then; ``info["visibility_time"]`` (s) is the latest step
+    pooled.
 
     ## Arguments
     ``hand`` (``mia_right``), ``split`` (``seen``/``unseen``), ``split_kind``
@@ -392,6 +411,15 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._substep_views: tuple[NDArray[np.float64], ...] = ()
         self._last_obs: dict[str, NDArray] | None = None
         self._approach_info: dict[str, Any] = {}
+        # The object's last view per (object, scale) (visibility.py), made at the first reset
+        # on that scene; the episode's visible fraction, the step it was measured at and the
+        # grasp's trigger time (s; NaN: not yet or never).
+        self._views: dict[tuple[str, float], LastView] = {}
+        self._view: LastView | None = None
+        self._visible_fraction = float("nan")
+        self._visibility_time = float("nan")
+        self._trigger_time = float("nan")
+        self._visibility_measured = False
 
     def _object_names(
         self, objects: Sequence[str] | None, split: str, split_kind: str
@@ -521,6 +549,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
             scale = check_range("reset option scale", options["scale"], 0.5, 2.0)
         scene, pipeline, obj = self._scene_for(name, scale)
         self._scene, self._pipeline = scene, pipeline
+        self._view = self._view_for((name, scale), scene, pipeline)
+        self._view.reset()
+        self._visible_fraction = float("nan")
+        self._visibility_time = float("nan")
+        self._trigger_time = float("nan")
+        self._visibility_measured = False
         model = scene.model
         if self.data is None or self._data_model is not model:
             self.data = mujoco.MjData(model)
@@ -710,6 +744,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.gate.advance(self.control_dt)
         contacts = self.contacts.read(data)
         reward, terms, outcome = self.judge.update(contacts, a, self._time)
+        if not self._visibility_measured:
+            self._track_visibility()
         info: dict[str, Any] = {"reward_terms": terms}
         if outcome is not None:
             info.update(self._final_info(outcome))
@@ -797,7 +833,55 @@ class MiaGraspEnv(gym.Env, EzPickle):
         bounded = finite and np.abs(data.qvel).max() < _STATE_LIMIT
         return not bounded or self._warning_count() > self._baseline_warnings
 
+    # ------------------------------------------------------------------------------ visibility
+    def _grasp_triggered(self) -> bool:
+        """Whether the grasp has been triggered: the gate lets the fingers close (always
+        without EMG; not while a ``confirm`` trigger allows pre-shaping only) and their mean
+        closure has reached :data:`GRASP_ONSET_CLOSURE`."""
+        trigger = self.gate.trigger
+        if trigger is not None and not trigger.closing_allowed:
+            return False
+        return self.judge.closure() >= GRASP_ONSET_CLOSURE
+
+    def _view_for(
+        self, key: tuple[str, float], scene: CompiledScene, pipeline: PerceptionPipeline
+    ) -> LastView:
+        """The object's last view in the wrist camera of ``scene`` (made once per scene): the
+        depth camera's image size, geom groups, hidden geoms and far range."""
+        if key not in self._views:
+            backend = pipeline.backend
+            probe = VisibilityProbe(
+                scene.model,
+                pipeline.camera_id,
+                pipeline.intrinsics,
+                scene.object_body,
+                geom_groups=backend.geom_groups,
+                hidden_geoms=backend.hidden_geoms,
+                max_depth=backend.max_depth,
+            )
+            self._views[key] = LastView(probe)
+        return self._views[key]
+
+    def _track_visibility(self, end: bool = False) -> None:
+        """Keep this step's view of the object if it is in the image (from the episode's true
+        mount, the pose the depth image is rendered from); at the grasp's trigger, or at the
+        episode's ``end`` without one, measure the visible fraction of the latest such steps."""
+        assert self._view is not None and self._pipeline is not None and self.data is not None
+        data = self.data
+        if not end:
+            self._view.update(data, self._pipeline.camera_pose(data), self._time)
+            if not self._grasp_triggered():
+                return
+            self._trigger_time = self._time
+        self._visible_fraction = self._view.measure(data)
+        self._visibility_time = self._view.time
+        self._visibility_measured = True
+
     def _final_info(self, outcome: Outcome) -> dict[str, Any]:
+        if not self._visibility_measured:
+            # No trigger: the episode's last kept view (an unstable step is not kept, its state
+            # has diverged; the steps before it were).
+            self._track_visibility(end=True)
         info: dict[str, Any] = {
             "outcome": outcome.value,
             "is_success": outcome == Outcome.SUCCESS,
@@ -805,6 +889,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
             "category": self._category,
             "time_to_grasp": self.judge.grasp_time,
             "episode_time": self._time,
+            "visible_fraction": self._visible_fraction,
+            "visibility_time": self._visibility_time,
+            "grasp_trigger_time": self._trigger_time,
             **self._approach_info,
         }
         trigger = self.gate.trigger

@@ -296,6 +296,16 @@ class PerceptionPipeline:
         b = self.hand_body_id
         return data.xpos[b], data.xmat[b].reshape(3, 3)
 
+    def camera_pose(self, data: mujoco.MjData) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The world position (m) and rotation (MuJoCo camera frame to world) of this episode's
+        true mount, which :meth:`render_depth` renders from: the model's camera pose moved by
+        the episode's mount offset when mount noise is on."""
+        pos = data.cam_xpos[self.camera_id].copy()
+        rot = data.cam_xmat[self.camera_id].reshape(3, 3).copy()
+        if self.config.noise.mount_perturbed:
+            return pos + rot @ self._mount_t, rot @ self._mount_r
+        return pos, rot
+
     def render_depth(self, data: mujoco.MjData) -> NDArray[np.float64]:
         """The noiseless depth image (m, 0 for no hit) seen from this episode's true mount.
 

@@ -43,6 +43,7 @@ from tqdm import tqdm
 
 from prosthesis_grasp._checks import check_choice
 from prosthesis_grasp.envs.rewards import OUTCOMES
+from prosthesis_grasp.envs.visibility import VISIBILITY_BUCKETS, visibility_bucket
 from prosthesis_grasp.errors import ConfigError, DataFormatError, UnknownNameError
 from prosthesis_grasp.training.config import TrainConfig, load_config
 from prosthesis_grasp.training.provenance import git_info
@@ -53,9 +54,12 @@ __all__ = [
     "DEFAULT_EPISODES",
     "END_INFO_KEYS",
     "EVAL_FILES",
+    "NOT_IN_VIEW",
+    "OPTIONAL_END_INFO_KEYS",
     "OUTCOMES",
     "PROTOCOL_VERSION",
     "SPLITS",
+    "VISIBILITY_BUCKETS",
     "Agent",
     "AgentSpec",
     "EpisodeRecord",
@@ -79,6 +83,14 @@ logger = logging.getLogger(__name__)
 
 #: Keys the env's ``info`` must hold at the end of an episode.
 END_INFO_KEYS = ("outcome", "is_success", "object", "category", "time_to_grasp")
+#: Keys the env's last ``info`` may hold: an env that does not measure the object's visible
+#: fraction (a stand-in, a plant without a scene camera model) leaves it out and its records
+#: hold NaN, counted with :data:`NOT_IN_VIEW`.
+OPTIONAL_END_INFO_KEYS = ("visible_fraction",)
+#: The row of the visibility table (``summary["by_visibility"]``) for episodes whose visible
+#: fraction is NaN: the object was not in the wrist camera's view before the grasp, or the
+#: fraction was not measured (an older record, an env without it).
+NOT_IN_VIEW = "not in view"
 #: Object splits of the grasp env.
 SPLITS = ("seen", "unseen")
 #: Shipped config whose env settings the scripted baselines run with.
@@ -214,6 +226,11 @@ class EpisodeRecord:
         time_to_grasp: s from the episode start to a successful grasp (NaN if none).
         steps: control steps taken.
         episode_return: sum of rewards.
+        visible_fraction: how much of the object's projected area the wrist camera saw at its
+            last looks before the grasp was triggered, in [0, 1]
+            (:mod:`~prosthesis_grasp.envs.visibility`, the env's ``info["visible_fraction"]``);
+            NaN when the object was not in view, or for a record of an env or a version that
+            did not measure it (records saved before the field existed load with NaN).
     """
 
     seed_index: int
@@ -227,22 +244,35 @@ class EpisodeRecord:
     time_to_grasp: float
     steps: int
     episode_return: float
+    visible_fraction: float = math.nan
+
+    def __post_init__(self) -> None:
+        value = float(self.visible_fraction)
+        if not (math.isnan(value) or 0.0 <= value <= 1.0):
+            raise DataFormatError(
+                f"an episode's visible fraction must lie in [0, 1] or be NaN; got "
+                f"{self.visible_fraction!r}"
+            )
+        object.__setattr__(self, "visible_fraction", value)
 
     def to_dict(self) -> dict[str, Any]:
         """Return the record as JSON-friendly values (NaN as ``None``)."""
         out = asdict(self)
-        if not math.isfinite(out["time_to_grasp"]):
-            out["time_to_grasp"] = None
+        for key in ("time_to_grasp", "visible_fraction"):
+            if not math.isfinite(out[key]):
+                out[key] = None
         return out
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> EpisodeRecord:
-        """The record of :meth:`to_dict`'s values (``None`` time to grasp as NaN).
+        """The record of :meth:`to_dict`'s values (``None`` time to grasp or visible fraction
+        as NaN; a record without ``visible_fraction``, saved before it existed, as NaN).
 
         Raises:
-            DataFormatError: a field missing or of the wrong kind.
+            DataFormatError: a field missing or of the wrong kind, or a visible fraction
+                outside [0, 1].
         """
-        names = [f.name for f in fields(cls)]
+        names = [f.name for f in fields(cls) if f.name != "visible_fraction"]
         missing = [n for n in names if n not in values]
         if missing:
             raise DataFormatError(
@@ -250,6 +280,7 @@ class EpisodeRecord:
             )
         try:
             ttg = values["time_to_grasp"]
+            visible = values.get("visible_fraction")
             return cls(
                 seed_index=int(values["seed_index"]),
                 episode=int(values["episode"]),
@@ -262,7 +293,10 @@ class EpisodeRecord:
                 time_to_grasp=float("nan") if ttg is None else float(ttg),
                 steps=int(values["steps"]),
                 episode_return=float(values["episode_return"]),
+                visible_fraction=math.nan if visible is None else float(visible),
             )
+        except DataFormatError:
+            raise
         except (TypeError, ValueError) as exc:
             raise DataFormatError(f"bad episode record {dict(values)}: {exc}") from exc
 
@@ -347,12 +381,23 @@ def _end_info(info: Mapping[str, Any], reset_seed: int) -> dict[str, Any]:
             f"{missing}; an episode's last info must hold {list(END_INFO_KEYS)}"
         )
     ttg = info["time_to_grasp"]
+    visible = info.get("visible_fraction")
+    try:
+        fraction = math.nan if visible is None else float(visible)
+    except (TypeError, ValueError):
+        fraction = -1.0  # refused below
+    if not (math.isnan(fraction) or 0.0 <= fraction <= 1.0):
+        raise DataFormatError(
+            f"the env's final info of the episode reset with seed {reset_seed} has visible "
+            f"fraction {visible!r}; it must lie in [0, 1] or be NaN / None (not in view)"
+        )
     return {
         "object": str(info["object"]),
         "category": str(info["category"]),
         "outcome": str(info["outcome"]),
         "is_success": bool(info["is_success"]),
         "time_to_grasp": float("nan") if ttg is None else float(ttg),
+        "visible_fraction": fraction,
     }
 
 
@@ -621,6 +666,29 @@ def _rate_table(records: Sequence[EpisodeRecord], key: str) -> dict[str, dict[st
     return table
 
 
+def _visibility_table(records: Sequence[EpisodeRecord]) -> dict[str, dict[str, Any]]:
+    """Success by the bin of the visible fraction (:data:`VISIBILITY_BUCKETS`), then the
+    episodes without one (:data:`NOT_IN_VIEW`); an empty bin has rate and interval ``None``."""
+    from prosthesis_grasp.training.report import wilson_interval
+
+    groups: dict[str, list[EpisodeRecord]] = {label: [] for label, _, _ in VISIBILITY_BUCKETS}
+    groups[NOT_IN_VIEW] = []
+    for record in records:
+        groups[visibility_bucket(record.visible_fraction) or NOT_IN_VIEW].append(record)
+    bounds = {label: [low, high] for label, low, high in VISIBILITY_BUCKETS}
+    table: dict[str, dict[str, Any]] = {}
+    for label, group in groups.items():
+        successes = sum(r.is_success for r in group)
+        table[label] = {
+            "bounds": bounds.get(label),
+            "episodes": len(group),
+            "successes": successes,
+            "success_rate": successes / len(group) if group else None,
+            "wilson_95": list(wilson_interval(successes, len(group))) if group else None,
+        }
+    return table
+
+
 def _stats(values: Sequence[float]) -> dict[str, float | None]:
     if not values:
         return {"mean": None, "std": None, "median": None}
@@ -642,7 +710,11 @@ def summarize(records: Sequence[EpisodeRecord]) -> dict[str, Any]:
     ``std``, ``ddof=0``); ``outcomes`` the fraction of all episodes per outcome (every name of
     :data:`OUTCOMES`, then any other the env reported); ``time_to_grasp`` (s) statistics over
     successful episodes; ``per_object`` and ``per_category`` success rates with their Wilson
-    intervals.
+    intervals; ``by_visibility`` the success rate with its Wilson interval per bin of the
+    episodes' visible fraction (``0-25 %`` holds ``[0, 0.25)``, ``25-50 %`` ``[0.25, 0.5)``,
+    ``50-75 %`` ``[0.5, 0.75)``, ``75-100 %`` ``[0.75, 1]``; :data:`VISIBILITY_BUCKETS`), then
+    :data:`NOT_IN_VIEW` for those without one; ``visible_fraction`` its statistics over the
+    episodes that have one.
 
     Raises:
         ConfigError: no records.
@@ -684,6 +756,10 @@ def summarize(records: Sequence[EpisodeRecord]) -> dict[str, Any]:
         "episode_steps": _stats([float(r.steps) for r in records]),
         "per_object": _rate_table(records, "object"),
         "per_category": _rate_table(records, "category"),
+        "visible_fraction": _stats(
+            [r.visible_fraction for r in records if not math.isnan(r.visible_fraction)]
+        ),
+        "by_visibility": _visibility_table(records),
     }
 
 

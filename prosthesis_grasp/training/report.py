@@ -102,6 +102,36 @@ def _seconds(stats: Mapping[str, float | None]) -> str:
     return f"{stats['mean']:.2f} +/- {stats['std']:.2f} s (median {stats['median']:.2f} s)"
 
 
+def _visibility_lines(summary: Mapping[str, Any]) -> list[str]:
+    """The section of success by the object's visible fraction (none for a summary without
+    one, written before it existed)."""
+    table = summary.get("by_visibility")
+    if not table:
+        return []
+    return [
+        "",
+        "## By visible fraction",
+        "",
+        "How much of the object's projected area the wrist camera saw at its last looks before"
+        " the grasp was triggered (`prosthesis_grasp.envs.visibility`); a bin holds fractions"
+        ' from its low bound up to, not including, its high one, the last one 1.0 too; "not in'
+        " view\": the object was not in the camera's image before the grasp (or not measured).",
+        "",
+        *markdown_table(
+            ("visible fraction", "episodes", "success", "95 % CI"),
+            [
+                (
+                    label,
+                    row["episodes"],
+                    _pct(row["success_rate"]),
+                    "n/a" if row["wilson_95"] is None else format_interval(row["wilson_95"]),
+                )
+                for label, row in table.items()
+            ],
+        ),
+    ]
+
+
 def markdown_report(meta: Mapping[str, Any], summary: Mapping[str, Any]) -> str:
     """Return the markdown tables of one evaluation.
 
@@ -149,6 +179,7 @@ def markdown_report(meta: Mapping[str, Any], summary: Mapping[str, Any]) -> str:
             ("outcome", "fraction"),
             [(name, _pct(frac)) for name, frac in summary["outcomes"].items()],
         ),
+        *_visibility_lines(summary),
         "",
         "## Per category",
         "",

@@ -2,10 +2,13 @@
 and its parity with the env.
 
 Latency (default): the loop at 50 Hz (camera -> perception -> policy -> trigger -> driver) on
-the simulated hand (the grasp env's episode), with each cycle's command delivered over the CAN
-client, the virtual bus, CanBridge (safety layer), the serial driver, a pty and the simulated
-firmware, against a baseline measured in the same process and session whose driver stage writes
-the targets straight into the plant. End-to-end latency of a cycle = its release -> the
+the simulated hand (the grasp env's episode, in a process of its own as a real hand is, unless
+``--plant-in-process``), with each cycle's command delivered over the CAN client, the virtual
+bus, CanBridge (safety layer), the serial driver, a pty and the simulated firmware, against a
+baseline measured in the same session whose driver stage writes the targets straight into the
+plant (a call to the hand's process; no CAN, no serial link). The session runs under SCHED_RR
+at ``--realtime-priority`` (default 20) when the kernel grants it, else at normal scheduling,
+and the run says which. End-to-end latency of a cycle = its release -> the
 firmware's log of that cycle's command (the delivery probe dithers the MRL target by one unit
 each cycle so every command is found in the log; baseline: release -> the plant call returns).
 Prints median and p99 against the 100-125 ms controller-delay budget of Farrell and Weir 2007
@@ -22,7 +25,8 @@ policy's 20 Hz; prints both success rates with Wilson 95 % intervals, the paired
 whether the bridge's rate lies in the env's interval.
 
 Usage: MUJOCO_GL=egl python bench/bridge.py [--policy shipped] [--duration 60] [--baseline 20]
-[--no-gc-control] [--switch-interval S] [--nice N]; python bench/bridge.py --parity 40
+[--no-gc-control] [--switch-interval S] [--nice N] [--plant-in-process]
+[--realtime-priority N]; python bench/bridge.py --parity 40
 """
 
 from __future__ import annotations
@@ -36,14 +40,19 @@ import time
 
 import numpy as np
 
+from prosthesis_grasp.errors import HardwareError
 from prosthesis_grasp.hardware.agents import policy_env_kwargs, resolve_policy_loader
-from prosthesis_grasp.hardware.realtime import LatencyStats, LoopStats, RealtimeLoop
+from prosthesis_grasp.hardware.realtime import LatencyStats, LoopStats, RealtimeLoop, enter_realtime
 from prosthesis_grasp.hardware.session import BridgeSession, SessionConfig
 
 BUDGET_FARRELL_WEIR_S = (0.100, 0.125)  # Farrell and Weir 2007, IEEE TNSRE 15(1):111-118
 BUDGET_SEMI_AUTONOMOUS_S = 0.200  # the project's end-to-end budget from trigger to motor command
 TARGET_P99_S = 0.020  # one control period at 50 Hz: a late cycle delays the next command
 UNLIMITED = (1e6, 1e6, 1e6)  # motor units/s
+#: SCHED_RR priority of the bench's session: above every normal process, below the kernel's
+#: threaded interrupt handlers (50).
+DEFAULT_RT_PRIORITY = 20
+BASELINE = "no CAN or serial: targets straight to the plant"
 
 
 def _ms(stats: LatencyStats) -> str:
@@ -63,9 +72,23 @@ def report(title: str, stats: LoopStats, total: LatencyStats) -> None:
     print(f"  {'end-to-end':<22} {_ms(total)}   max {total.max * 1e3:.3f} ms")
 
 
+def granted_priority(priority: int) -> int | None:
+    """``priority`` if the kernel grants this process SCHED_RR at it (tried and given back at
+    once; the session takes it), else ``None`` with the reason printed; ``None`` for 0."""
+    if priority == 0:
+        return None
+    try:
+        enter_realtime(priority)()
+    except HardwareError as exc:
+        print(f"{exc}; this run uses normal scheduling")
+        return None
+    return priority
+
+
 def baseline_run(session: BridgeSession, duration: float, gc_control: bool) -> LoopStats:
-    """The same stages, the driver stage writing the targets into the plant in-process (the
-    bridge paused meanwhile, and left paused)."""
+    """The same stages, the driver stage writing the targets straight into the plant (in its
+    process, or in this one with ``--plant-in-process``; the bridge paused meanwhile, and left
+    paused)."""
     if not session.bridge.safe.latched:
         session.pause()
     stages = session.stages()
@@ -102,6 +125,22 @@ def main() -> None:
         help="the interpreter's thread switch interval during the runs, s (default: the session's)",
     )
     parser.add_argument(
+        "--plant-in-process",
+        action="store_true",
+        help="run the simulated hand (firmware and env episode) as threads of the bridge's "
+        "process instead of a process of its own (the comparison)",
+    )
+    parser.add_argument(
+        "--realtime-priority",
+        type=int,
+        default=DEFAULT_RT_PRIORITY,
+        metavar="N",
+        help=f"run the session (its threads and the simulated hand's process) under SCHED_RR "
+        f"at priority N (default {DEFAULT_RT_PRIORITY}; 0: normal scheduling); refused without "
+        f"CAP_SYS_NICE or `ulimit -r` >= N, and the run then says so and goes on at normal "
+        f"scheduling",
+    )
+    parser.add_argument(
         "--nice",
         type=int,
         default=0,
@@ -110,13 +149,14 @@ def main() -> None:
     )
     args = parser.parse_args()
     if args.parity is not None:
-        parity(args.parity, args.seed, args.policy)
+        parity(args.parity, args.seed, args.policy, granted_priority(args.realtime_priority))
         return
     if args.nice:
         try:
             print(f"nice value now {os.nice(args.nice)}")
         except PermissionError as exc:
             print(f"nice {args.nice} refused ({exc}); running at the default priority")
+    priority = granted_priority(args.realtime_priority)
     gc_control = not args.no_gc_control
     load = os.getloadavg()
     print(
@@ -132,10 +172,15 @@ def main() -> None:
         rate_hz=args.rate,
         seed=args.seed,
         max_slew_units_per_s=UNLIMITED,
+        plant_process=not args.plant_in_process,
+        realtime_priority=priority,
     )
     if args.switch_interval is not None:
         config = dataclasses.replace(config, switch_interval_s=args.switch_interval)
-    print(f"policy {args.policy!r} at {args.rate:g} Hz")
+    where = "threads of this process" if args.plant_in_process else "a process of its own"
+    print(f"policy {args.policy!r} at {args.rate:g} Hz; the simulated hand in {where}")
+    sched = "normal scheduling" if priority is None else f"SCHED_RR priority {priority}"
+    print(f"scheduling: {sched}")
     with BridgeSession(config, resolve_policy_loader(args.policy)) as session:
         session.begin_episode(seed=args.seed)
         print(f"thread switch interval {sys.getswitchinterval() * 1e3:g} ms")
@@ -162,13 +207,16 @@ def main() -> None:
     base_total = np.concatenate([base_a.end_to_end_samples, base_b.end_to_end_samples])
     base = LatencyStats.of(base_total)
 
-    report(f"baseline A ({args.baseline / 2:g} s, in-process plant)", base_a, base_a.end_to_end)
+    report(f"baseline A ({args.baseline / 2:g} s, {BASELINE})", base_a, base_a.end_to_end)
     report(
         f"bridge ({args.duration:g} s: CAN virtual + bridge + pty serial + firmware)", full, total
     )
     print(f"  {'delivery (send->log)':<22} {_ms(delivery)}   max {delivery.max * 1e3:.3f} ms")
     print(f"  probes found in the firmware log: {int(found.sum())} of {found.size}")
-    report(f"baseline B ({args.baseline / 2:g} s, in-process plant)", base_b, base_b.end_to_end)
+    late = np.flatnonzero(full.end_to_end_samples > 1.0 / args.rate)
+    at = [round(float(full.releases[i] - full.releases[0]), 2) for i in late]
+    print(f"  overrun cycles, s from the start of the run: {at}")
+    report(f"baseline B ({args.baseline / 2:g} s, {BASELINE})", base_b, base_b.end_to_end)
     print(
         f"ratio bridge / baseline (A+B), end-to-end median {total.median / base.median:.2f}, "
         f"p99 {total.p99 / base.p99:.2f}"
@@ -194,8 +242,12 @@ def main() -> None:
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at the end")
 
 
-def parity(n_episodes: int, seed: int, policy: str) -> None:
-    """The shipped policy's planned episodes in the env and through the bridge, paired."""
+def parity(n_episodes: int, seed: int, policy: str, priority: int | None) -> None:
+    """The shipped policy's planned episodes in the env and through the bridge, paired (the
+    session under SCHED_RR at ``priority``, or at normal scheduling for ``None``). An episode
+    that ends with the bridge latched by a fault (a watchdog trip after a stall of the loop,
+    ...) counts as the outcome the env judged and is marked with the fault; the bridge is then
+    reset for the next one."""
     import torch
 
     import prosthesis_grasp
@@ -217,17 +269,24 @@ def parity(n_episodes: int, seed: int, policy: str) -> None:
     records = run_episodes(env, load_policy(), plan, description="env")
     env.close()
     env_s = time.perf_counter() - start
-    config = SessionConfig(env_kwargs=env_kwargs, emg="none", seed=seed)
+    config = SessionConfig(env_kwargs=env_kwargs, emg="none", seed=seed, realtime_priority=priority)
+    print(f"scheduling: {'normal' if priority is None else f'SCHED_RR priority {priority}'}")
     bridge = []
+    faulted = 0
     start = time.perf_counter()
     with BridgeSession(config, resolve_policy_loader(policy)) as session:
         for p, record in zip(plan, records, strict=True):
             run = session.run_episode(p.object, p.reset_seed)
             bridge.append(run)
             s = run.stats
+            fault = ""
+            if session.bridge.safe.latched:
+                faulted += 1
+                fault = f"; bridge latched: {session.bridge.safe.fault_reason}"
+                session.resume()
             print(
                 f"  {p.object:<14} seed {p.reset_seed:>10}: env {record.outcome:<8} bridge "
-                f"{run.outcome:<8} ({s.cycles} cycles, {s.overruns} overruns)"
+                f"{run.outcome:<8} ({s.cycles} cycles, {s.overruns} overruns{fault})"
             )
         faults = session.bridge.safe.faults
     bridge_s = time.perf_counter() - start
@@ -243,7 +302,7 @@ def parity(n_episodes: int, seed: int, policy: str) -> None:
     )
     print(
         f"bridge {bridge_ok.sum()}/{n} = {100 * rate:.1f} % ({100 * blo:.1f}-{100 * bhi:.1f})"
-        f" in {bridge_s:.0f} s; faults {faults!r}"
+        f" in {bridge_s:.0f} s; faults {faults!r}; episodes that ended latched {faulted}"
     )
     both, only_env = int(np.sum(env_ok & bridge_ok)), int(np.sum(env_ok & ~bridge_ok))
     only_bridge, neither = int(np.sum(~env_ok & bridge_ok)), int(np.sum(~env_ok & ~bridge_ok))

@@ -238,14 +238,22 @@ def test_a_run_that_overruns_exits_1_with_the_reason(monkeypatch, capsys):
 
 
 def test_ctrl_c_while_the_session_starts_exits_130(monkeypatch, capsys):
-    def interrupted(self: Any, env: Any, **kwargs: Any) -> None:
+    """Ctrl-C while the simulated hand's process starts: the session closes it (no process
+    left behind) and the command exits 130."""
+    from prosthesis_grasp.hardware.plant_process import PlantProcess
+
+    started: list[PlantProcess] = []
+
+    def interrupted(self: PlantProcess, timeout_s: float = 0.0) -> str:
+        started.append(self)
         raise KeyboardInterrupt
 
-    monkeypatch.setattr("prosthesis_grasp.hardware.env_plant.EnvHandPlant.__init__", interrupted)
+    monkeypatch.setattr(PlantProcess, "wait_ready", interrupted)
     assert main(["bridge"]) == EXIT_INTERRUPTED
     assert capsys.readouterr().err == (
         "prosthesis-grasp: bridge: interrupted while the session was starting or closing\n"
     )
+    assert len(started) == 1 and not started[0].is_alive()
 
 
 @pytest.mark.slow

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 from prosthesis_grasp.errors import ConfigError, ProtocolError
 from prosthesis_grasp.hardware.can_bridge import (
+    RECEIVE_BATCH,
     CanBridge,
     CanHandClient,
     decode_frame,
@@ -156,6 +157,30 @@ def test_bridge_detects_controller_heartbeat_loss(buses):
         bridge.service()
     assert bridge.safe.faults & Fault.HEARTBEAT_LOST
     assert not client.bridge_alive(clock.t + 1.0)
+
+
+def test_a_paused_client_drains_the_backlog_without_sending(buses):
+    """While the controller does not service its client the bridge goes on publishing status;
+    ``drain`` reads the whole backlog (several receive batches) and sends nothing, and the next
+    service finds none of it left."""
+    bus_bridge, bus_client = buses
+    clock = FakeClock()
+    plant = FirstOrderPlant()
+    bridge = CanBridge(bus_bridge, PlantHand(plant, clock=clock), clock=clock)
+    client = CanHandClient(bus_client, clock=clock)
+    _pump(bridge, client, clock, 0.1, each=lambda: client.set_positions_rad([0.3, 0.6, 0.6]))
+    for _ in range(300):  # 3 s of status frames, the client idle
+        clock.t += 0.01
+        bridge.service()
+    received, accepted = bridge.stats.received, client.stats.received
+    read = client.drain()
+    assert read > 2 * RECEIVE_BATCH and client.stats.received == accepted + read
+    bridge.service()
+    assert bridge.stats.received == received  # drain sent nothing (no heartbeat either)
+    before = client.stats.received
+    client.service()
+    assert client.stats.received == before  # nothing left of the backlog
+    np.testing.assert_allclose(client.positions_rad, plant.positions_rad(), atol=0.01)
 
 
 def test_serial_driver_over_pty_reads_streams_and_keeps_alive():

@@ -51,6 +51,7 @@ __all__ = [
     "HEARTBEAT_TIMEOUT_PERIODS",
     "HEARTBEAT_TIMEOUT_S",
     "MODES",
+    "RECEIVE_BATCH",
     "STATUS_PERIOD_S",
     "BridgeStats",
     "CanBridge",
@@ -128,6 +129,10 @@ CONTROLLER_HEARTBEAT_PERIOD_S = cycle_time_s("CONTROLLER_HEARTBEAT")
 HEARTBEAT_TIMEOUT_S = HEARTBEAT_TIMEOUT_PERIODS * CONTROLLER_HEARTBEAT_PERIOD_S
 #: The client counts the bridge as lost after this long without its heartbeat, s.
 BRIDGE_TIMEOUT_S = HEARTBEAT_TIMEOUT_PERIODS * BRIDGE_HEARTBEAT_PERIOD_S
+#: Most frames one service call of the bridge or the client reads (frames): a backlog is read
+#: over several calls, so that no call holds its caller for long (about 30 us a frame on the
+#: virtual bus: 8 ms a batch).
+RECEIVE_BATCH = 256
 _MOTORS = ("THUMB", "MRL", "INDEX")
 
 
@@ -305,7 +310,7 @@ class CanBridge(_CanNode, BackgroundService):
             return None
 
     def _receive_all(
-        self, limit: int = 256, first: Any = None
+        self, limit: int = RECEIVE_BATCH, first: Any = None
     ) -> list[tuple[str, dict[str, float]]]:
         frames = []
         for k in range(limit):
@@ -540,21 +545,40 @@ class CanHandClient(_CanNode):
         self._send("CONTROLLER_HEARTBEAT", {"COUNTER": self._counter})
 
     def service(self, now: float | None = None) -> None:
-        """Send the heartbeat when due and read every waiting status frame."""
+        """Send the heartbeat when due and read the waiting status frames (at most
+        :data:`RECEIVE_BATCH`)."""
         now = self._clock() if now is None else now
         if now >= self._next_heartbeat:
             self._next_heartbeat = now + self._heartbeat_period
             self.heartbeat()
+        self._read(now)
+
+    def drain(self, now: float | None = None) -> int:
+        """Read every waiting status frame, in batches of :data:`RECEIVE_BATCH`, without
+        sending; return how many were read. A controller that paused (the bridge went on
+        publishing) catches up with this before its loop resumes, so that its first cycles do
+        not decode the backlog (a 10 s pause leaves about 3000 frames, 100 ms of decoding)."""
+        now = self._clock() if now is None else now
+        total = 0
+        while True:
+            read = self._read(now)
+            total += read
+            if read < RECEIVE_BATCH:
+                return total
+
+    def _read(self, now: float) -> int:
+        """Read and apply up to :data:`RECEIVE_BATCH` waiting frames; return how many were
+        read (a receive error ends the batch)."""
         import can
 
-        for _ in range(256):
+        for k in range(RECEIVE_BATCH):
             try:
                 message = self.bus.recv(timeout=0.0)
             except (can.CanError, OSError) as exc:
                 self._bus_failed("receive", exc)
-                break
+                return k
             if message is None:
-                break
+                return k
             self.stats.received += 1
             try:
                 name, v = decode_frame(message.arbitration_id, bytes(message.data))
@@ -564,6 +588,7 @@ class CanHandClient(_CanNode):
                 continue
             self.stats.accepted += 1
             self._apply(name, v, now)
+        return RECEIVE_BATCH
 
     def _apply(self, name: str, v: dict[str, float], now: float) -> None:
         from dataclasses import replace

@@ -114,6 +114,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "100 ms heartbeat periods)",
     )
     p.add_argument(
+        "--realtime-priority",
+        type=int,
+        default=None,
+        metavar="N",
+        help="run the loop, the bridge and the simulated hand under real-time scheduling "
+        "(SCHED_RR) at priority N (1-99; needs CAP_SYS_NICE or `ulimit -r` >= N), so that other "
+        "processes do not delay the loop (default: normal scheduling)",
+    )
+    p.add_argument(
         "--max-overruns",
         type=float,
         default=0.05,
@@ -161,6 +170,7 @@ def _bridge(args: argparse.Namespace) -> int:
         safe_state=args.safe_state,
         record=args.record,
         max_overrun_fraction=args.max_overruns,
+        realtime_priority=args.realtime_priority,
         **timeouts,
     )
     if args.episodes is not None and config.hand != "sim":

@@ -167,6 +167,11 @@ class ServiceThread:
         except BaseException as exc:  # re-raised in stop()
             self._error = exc
 
+    @property
+    def error(self) -> BaseException | None:
+        """The exception that ended the thread (raised again by :meth:`stop`), else ``None``."""
+        return self._error
+
     def start(self) -> ServiceThread:
         """Start the thread; return self."""
         self._thread.start()
@@ -194,6 +199,11 @@ class BackgroundService:
     """
 
     _thread: ServiceThread | None = None
+
+    @property
+    def failure(self) -> BaseException | None:
+        """The exception that ended the background thread, else ``None`` (also when none runs)."""
+        return None if self._thread is None else self._thread.error
 
     def stop(self) -> None:
         """Stop the background thread (if any)."""

@@ -11,12 +11,19 @@ Garbage collection: with ``gc_control`` the loop collects and freezes the heap i
 automatic collector while it runs and collects the young generation in each cycle's slack
 instead, when at least ``gc_slack_s`` remain before the next release; a pause of the automatic
 collector can otherwise land inside a stage at any time.
+
+Real-time scheduling: :func:`enter_realtime` puts the calling thread under Linux's round-robin
+real-time policy (``SCHED_RR``); every thread and process it starts afterwards inherits it. On
+a loaded machine the loop's threads otherwise wait in the kernel's run queue behind other
+processes' work (measured on 2 cores under a test run: 20-90 ms in the slowest cycles), which no
+arrangement inside the process removes.
 """
 
 from __future__ import annotations
 
 import gc
 import math
+import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -26,12 +33,66 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_positive
-from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.errors import ConfigError, HardwareError
 
-__all__ = ["LatencyStats", "LoopStats", "RealtimeLoop", "Tick"]
+__all__ = [
+    "RT_PRIORITY_RANGE",
+    "LatencyStats",
+    "LoopStats",
+    "RealtimeLoop",
+    "Tick",
+    "check_rt_priority",
+    "enter_realtime",
+]
 
 #: Default loop rate, Hz (DexPoint and the grasp environment control at 20-50 Hz).
 DEFAULT_RATE_HZ = 50.0
+#: Real-time priorities ``SCHED_RR`` accepts on Linux (higher runs first; the kernel's threaded
+#: interrupt handlers run at 50).
+RT_PRIORITY_RANGE = (1, 99)
+
+
+def check_rt_priority(name: str, priority: object) -> int:
+    """``priority`` if it is an integer within :data:`RT_PRIORITY_RANGE`.
+
+    Raises:
+        ConfigError: anything else (the message names ``name``).
+    """
+    low, high = RT_PRIORITY_RANGE
+    if isinstance(priority, bool) or not isinstance(priority, int) or not low <= priority <= high:
+        raise ConfigError(f"{name} must be an integer in [{low}, {high}]; got {priority!r}")
+    return priority
+
+
+def enter_realtime(priority: int) -> Callable[[], None]:
+    """Run the calling thread under ``SCHED_RR`` at ``priority``; the threads and processes it
+    starts from now on inherit the policy (the kernel's real-time throttling still leaves 5 %
+    of each core to the rest). Returns a function that restores the thread's previous policy.
+
+    Raises:
+        ConfigError: ``priority`` outside :data:`RT_PRIORITY_RANGE`, or a platform without
+            ``os.sched_setscheduler`` (Linux has it).
+        HardwareError: the kernel refused (no ``CAP_SYS_NICE`` and an ``RLIMIT_RTPRIO`` below
+            ``priority``); the message says how to grant it.
+    """
+    check_rt_priority("real-time priority", priority)
+    if not hasattr(os, "sched_setscheduler"):
+        raise ConfigError("real-time scheduling (SCHED_RR) needs Linux; this platform has none")
+    previous_policy = os.sched_getscheduler(0)
+    previous_param = os.sched_getparam(0)
+    try:
+        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(priority))
+    except PermissionError as exc:
+        raise HardwareError(
+            f"real-time priority {priority} (SCHED_RR) refused: {exc}; it needs CAP_SYS_NICE "
+            f"(root, or `setcap cap_sys_nice+ep` on the interpreter) or a real-time priority "
+            f"limit of at least {priority} (`ulimit -r`; rtprio in /etc/security/limits.conf)"
+        ) from exc
+
+    def restore() -> None:
+        os.sched_setscheduler(0, previous_policy, previous_param)
+
+    return restore
 
 
 @dataclass(frozen=True)

@@ -169,6 +169,9 @@ class SafeHand(HandInterface):
         self._clock = clock
         self._limits = np.array(self.config.position_limits_units, float)
         self._slew = np.array(self.config.max_slew_units_per_s, float)
+        # Read here, not on the first motion command: the first read loads both Mia hand specs
+        # (about 20 ms), which would land in the bridge thread's first cycle after a reset.
+        self._open_pose = open_pose_units()
         self._desired = np.full(3, np.nan)  # ramp goal per motor (NaN: not in position mode)
         self._ramp = np.full(3, np.nan)  # current ramp value, motor units
         self._sent = np.full(3, np.nan)  # last integer target sent
@@ -327,7 +330,7 @@ class SafeHand(HandInterface):
 
     def _open(self) -> None:
         self._start_ramps()
-        self._desired[:] = open_pose_units()
+        self._desired[:] = self._open_pose
         self._speed_mode[:] = False
 
     # ------------------------------------------------------------------ commands
@@ -347,7 +350,7 @@ class SafeHand(HandInterface):
     def _start_ramps(self) -> None:
         """Start each idle ramp at the measured position (the open pose if none yet)."""
         measured = self.hand.state().positions
-        start = np.where(np.isfinite(measured), measured, open_pose_units())
+        start = np.where(np.isfinite(measured), measured, self._open_pose)
         self._ramp = np.where(np.isfinite(self._ramp), self._ramp, start)
 
     def set_motor_position(self, motor: str, position: int) -> None:

@@ -6,8 +6,11 @@ Chain of one command: the loop's driver stage -> :class:`CanHandClient` -> CAN b
 -> the serial port -> the hand's firmware. With ``hand="sim"`` the port is a pty whose far end
 is :class:`SimulatedMiaFirmware` serving an :class:`EnvHandPlant`: the grasp environment's own
 episode (scene, object, the simulated user's approach, judge), so a policy meets through the
-bridge the episodes the evaluation gives it. With ``hand="serial:PORT"`` the port is a real
-Mia's (a USB serial adapter, 115200 baud), and no simulation runs.
+bridge the episodes the evaluation gives it. The simulated hand runs in a process of its own
+(:mod:`~prosthesis_grasp.hardware.plant_process`, ``SessionConfig.plant_process``), as a real
+hand runs on its own hardware: the bridge's process then holds the loop, the CAN bridge and the
+serial driver only. With ``hand="serial:PORT"`` the port is a real Mia's (a USB serial adapter,
+115200 baud), and no simulation runs.
 
 Cameras: ``sim`` renders the env's wrist camera through the env's own perception pipeline (its
 points are the env's observation, bit for bit for the same state and draws); ``realsense``
@@ -116,6 +119,9 @@ REAL_APPROACH_S = 1.9
 #: Longest an episode on the simulated hand may run past its approach's goal, s, before the
 #: session ends it (the env ends it by itself at the trajectory's end plus its hold).
 EPISODE_MARGIN_S = 10.0
+#: Longest the loop waits, once the simulated hand's process has gone, for the bridge to latch
+#: the failed serial link, s (its thread reads the link every 2 ms).
+HAND_LOSS_LATCH_S = 0.5
 
 
 def rate_range(watchdog_timeout_s: float, heartbeat_timeout_s: float) -> tuple[float, float]:
@@ -186,10 +192,22 @@ class SessionConfig:
         heartbeat_timeout_s: the bridge's controller-heartbeat timeout, s (0.3 s: three missed
             heartbeats of the client's 0.1 s period).
         switch_interval_s: the interpreter's thread switch interval while the session runs, s
-            (``sys.setswitchinterval``; restored by :meth:`BridgeSession.close`), or ``None``
-            to leave it. The loop, the bridge and the firmware are threads of one process:
-            with CPython's default 5 ms a thread that is ready waits up to 5 ms for the GIL,
-            on each hop of a command (client -> bridge -> firmware).
+            (``sys.setswitchinterval``; restored by :meth:`BridgeSession.close`; the simulated
+            hand's process uses it too), or ``None`` to leave it. The loop, the bridge and the
+            notifier are threads of one process: with CPython's default 5 ms a thread that is
+            ready waits up to 5 ms for the GIL, on each hop of a command (client -> bridge).
+        plant_process: run the simulated hand (its firmware and the env's episode) in a
+            process of its own (:mod:`~prosthesis_grasp.hardware.plant_process`); ``False``:
+            as threads of the bridge's process, where the plant's work competes with the loop
+            for the interpreter (the comparison of ``bench/bridge.py --plant-in-process``).
+            Ignored with a real hand.
+        realtime_priority: run the session's threads and the simulated hand's process under
+            the real-time round-robin policy at this priority (1-99;
+            :func:`~prosthesis_grasp.hardware.realtime.enter_realtime`), so that the loop does
+            not wait behind other processes on a loaded machine; ``None``: the default
+            scheduling. Taken by the thread that creates the session, before it starts any
+            thread or process (so they inherit it; the set-up runs at it too), and given back
+            on close. Needs ``CAP_SYS_NICE`` or a real-time priority limit at least as high.
         max_overrun_fraction: largest fraction of cycles that may overrun before a run has
             failed (:meth:`BridgeSession.failure`).
         safe_state: what the bridge does on a fault: ``hold`` every motor or ``open`` the hand.
@@ -214,6 +232,8 @@ class SessionConfig:
     watchdog_timeout_s: float = 0.2
     heartbeat_timeout_s: float = HEARTBEAT_TIMEOUT_S
     switch_interval_s: float | None = 0.0005
+    plant_process: bool = True
+    realtime_priority: int | None = None
     max_overrun_fraction: float = MAX_OVERRUN_FRACTION
     safe_state: str = "hold"
     record: Path | None = None
@@ -247,6 +267,10 @@ class SessionConfig:
         check_range("max_overrun_fraction", self.max_overrun_fraction, 0.0, 1.0)
         if self.switch_interval_s is not None:
             check_range("switch_interval_s", self.switch_interval_s, 1e-5, 0.1, unit="s")
+        if self.realtime_priority is not None:
+            from prosthesis_grasp.hardware.realtime import check_rt_priority
+
+            check_rt_priority("realtime_priority", self.realtime_priority)
 
 
 def check_rate(rate_hz: float, watchdog_timeout_s: float, heartbeat_timeout_s: float) -> float:
@@ -275,8 +299,9 @@ class EpisodeRun:
         object: the object's catalog name.
         seed: the env's reset seed.
         outcome: the env's outcome (``success``, ``push``, ``timeout``, ...); ``unfinished``
-            when the session ended the episode (:data:`EPISODE_MARGIN_S` past its goal) and
-            ``interrupted`` after Ctrl-C.
+            when the session ended the episode (:data:`EPISODE_MARGIN_S` past its goal),
+            ``interrupted`` after Ctrl-C and ``hand_lost`` when the simulated hand's process
+            exited.
         is_success: whether the env judged it a success.
         info: the env's end info.
         stats: the loop's statistics of the episode.
@@ -323,9 +348,17 @@ class BridgeSession:
         self._started = False
         self.plant: Any = None
         self.firmware: Any = None
+        self._hand_process: Any = None
+        #: Why the simulated hand's process was lost during a run (it exited), else ``None``.
+        self.hand_process_lost: str | None = None
         self._probe: list[tuple[float, int]] = []
         self._begin_run_state()
         try:
+            if cfg.realtime_priority is not None:
+                from prosthesis_grasp.hardware.realtime import enter_realtime
+
+                # Before any thread or process starts: they inherit the policy.
+                self._closers.append(enter_realtime(cfg.realtime_priority))
             # The buses first: a wrong interface or channel fails before the scene is built.
             channel = cfg.can_channel
             if channel is None and cfg.can_interface == "virtual":
@@ -337,6 +370,15 @@ class BridgeSession:
             self._closers.append(self._bus_bridge.shutdown)
             self._bus_client = open_endpoint(cfg.can_interface, channel, "client")
             self._closers.append(self._bus_client.shutdown)
+            if self.hand_target.kind == "sim" and cfg.plant_process:
+                # Started first: the hand's process builds its env while this one builds its
+                # own (the contract, the policy).
+                from prosthesis_grasp.hardware.plant_process import PlantProcess
+
+                self._hand_process = PlantProcess(
+                    cfg.env_kwargs, switch_interval_s=cfg.switch_interval_s
+                )
+                self._closers.insert(0, self._hand_process.close)
             env = prosthesis_grasp.make_env("mia_grasp", **dict(cfg.env_kwargs)).unwrapped
             self.env = cast("MiaGraspEnv", env)
             self._closers.append(self.env.close)
@@ -395,7 +437,12 @@ class BridgeSession:
     # ------------------------------------------------------------------ set-up
 
     def _start_simulated_hand(self) -> str:
-        """The env plant and the simulated firmware on the far end of a pty; the pty's path."""
+        """The env plant and the simulated firmware on the far end of a pty (in the hand's
+        process, or as a thread of this one); the pty's path."""
+        if self._hand_process is not None:
+            path = self._hand_process.wait_ready()
+            self.plant, self.firmware = self._hand_process, self._hand_process.firmware
+            return path
         from prosthesis_grasp.hardware.env_plant import EnvHandPlant
         from prosthesis_grasp.hardware.sim_hand import SimulatedMiaFirmware
         from prosthesis_grasp.hardware.transport import open_pty_pair
@@ -468,7 +515,8 @@ class BridgeSession:
     # ------------------------------------------------------------------ lifetime
 
     def start(self) -> BridgeSession:
-        """Start the firmware and bridge threads; set the thread switch interval."""
+        """Start the firmware (thread or process) and the bridge thread; set the thread switch
+        interval."""
         if self.config.switch_interval_s is not None:
             previous = sys.getswitchinterval()
             sys.setswitchinterval(self.config.switch_interval_s)
@@ -526,9 +574,13 @@ class BridgeSession:
         """Whether the firmware was told the safe state: speed 0 for every motor since
         ``since`` (s; hold), or, as the last position command of every motor, the open pose
         (open; a bridge does not resend a target the hand already has)."""
+        from prosthesis_grasp.hardware.plant_process import PlantProcessError
         from prosthesis_grasp.hardware.presets import open_pose_units
 
-        log = list(self.firmware.log)
+        try:
+            log = list(self.firmware.log)
+        except PlantProcessError:  # the simulated hand has gone: nothing can be confirmed
+            return False
         if not opening:
             held = {
                 c.motor
@@ -601,13 +653,17 @@ class BridgeSession:
         self._await(lambda: bool(self.bridge.safe.faults & Fault.STOPPED), "latch the stop")
 
     def resume(self) -> None:
-        """Release the bridge (the reset command) and wait until it clears its latches.
+        """Release the bridge (the reset command), wait until it clears its latches, and read
+        the status frames the bridge published meanwhile (``CanHandClient.drain``): the loop's
+        first driver stages would otherwise decode the backlog, a batch of 256 frames (8 ms)
+        each, for a dozen cycles after a 10 s pause.
 
         Raises:
             HardwareError: the latches stay set for 1 s.
         """
         self.client.reset()
         self._await(lambda: not self.bridge.safe.latched, "clear its latches on the reset")
+        self.client.drain()
 
     def _await(self, condition: Callable[[], bool], what: str, timeout_s: float = 1.0) -> None:
         """Service the client (its heartbeat) until ``condition()`` holds.
@@ -650,12 +706,18 @@ class BridgeSession:
             self.stages(), rate_hz=self.rate_hz, clock=time.monotonic, gc_control=gc_control
         )
         stats = loop.run(
-            until=lambda: plant.outcome is not None or plant.time > limit, stop_on_interrupt=True
+            until=lambda: self._ended() or plant.outcome is not None or plant.time > limit,
+            stop_on_interrupt=True,
         )
         if stats.interrupted:
             self._interrupted(stats, None)
-        info = dict(plant.outcome) if plant.outcome is not None else {}
-        outcome = str(info.get("outcome", "interrupted" if stats.interrupted else "unfinished"))
+        if self.hand_process_lost is not None:
+            info: dict[str, Any] = {}
+            outcome = "hand_lost"
+        else:
+            info = dict(plant.outcome) if plant.outcome is not None else {}
+            ended = "interrupted" if stats.interrupted else "unfinished"
+            outcome = str(info.get("outcome", ended))
         return EpisodeRun(name, seed, outcome, bool(info.get("is_success", False)), info, stats)
 
     # ------------------------------------------------------------------ stages
@@ -675,14 +737,39 @@ class BridgeSession:
         self._control_period = period
         return True
 
+    def _lose_hand_process(self, exc: Exception) -> None:
+        """Note that the simulated hand's process has gone (the run ends after this cycle) and
+        wait briefly for the bridge to latch the failed serial link (the pty's far end closed
+        with the process)."""
+        if self.hand_process_lost is None:
+            self.hand_process_lost = str(exc)
+            logger.error("%s; the run ends", exc)
+            deadline = time.monotonic() + HAND_LOSS_LATCH_S
+            while not self.bridge.safe.latched and time.monotonic() < deadline:
+                time.sleep(0.002)
+
     def camera(self, tick: Any) -> tuple[Any, Any]:
-        """The camera's frame on a control cycle (:meth:`_control_cycle`): a snapshot of the
-        simulated scene (rendered by the perception stage through the env's pipeline) or a
-        depth frame of the real camera; ``None`` on the cycles between."""
+        """The camera's frame on a control cycle (:meth:`_control_cycle`): the fused cloud of
+        the simulated scene (from the hand's process), a snapshot of it (rendered by the
+        perception stage through the env's pipeline; the in-process hand) or a depth frame of
+        the real camera; ``None`` on the cycles between (and once the simulated hand's process
+        has gone)."""
         from prosthesis_grasp.hardware.cameras import ReplayEndedError
 
         if not self._control_cycle(tick):
             return tick, None
+        if self.camera_source.kind == "sim" and self._hand_process is not None:
+            from prosthesis_grasp.hardware.plant_process import PlantProcessError
+
+            record = self.recorder is not None and tick.index >= 0
+            try:
+                cloud, frame = self._hand_process.observe(record=record)
+            except PlantProcessError as exc:
+                self._lose_hand_process(exc)
+                return tick, None
+            if frame is not None:
+                self.recorder.write(frame)
+            return tick, cloud
         if self.camera_source.kind == "sim":
             snapshot = self.plant.snapshot()
             if self.recorder is not None and tick.index >= 0:
@@ -718,7 +805,9 @@ class BridgeSession:
             assert self._last_cloud is not None
             cloud, seen = self._last_cloud, self._last_seen
         else:
-            if self.camera_source.kind == "sim":
+            if isinstance(image, np.ndarray):  # the hand's process made the cloud
+                cloud = image
+            elif self.camera_source.kind == "sim":
                 model, data = image
                 cloud = self.env.pipeline.observe(model, data)
             else:
@@ -863,12 +952,21 @@ class BridgeSession:
         loop = RealtimeLoop(
             stages, rate_hz=self.rate_hz, clock=time.monotonic, gc_control=gc_control
         )
-        stats = loop.run(
-            duration_s=duration_s, until=lambda: self.camera_ended, stop_on_interrupt=True
-        )
+        stats = loop.run(duration_s=duration_s, until=self._ended, stop_on_interrupt=True)
         if stats.interrupted:
             self._interrupted(stats, duration_s)
         return stats
+
+    def _ended(self) -> bool:
+        """Whether a run must end after this cycle: a replayed recording is over, or the
+        simulated hand's process has gone (seen by a call to it, or found exited here)."""
+        hand = self._hand_process
+        if hand is not None and self.hand_process_lost is None and not hand.is_alive():
+            from prosthesis_grasp.hardware.plant_process import PlantProcessError
+
+            reason = f"the simulated hand's process {hand.exit_reason()}"
+            self._lose_hand_process(PlantProcessError(reason))
+        return self.camera_ended or self.hand_process_lost is not None
 
     def _interrupted(self, stats: Any, duration_s: float | None) -> None:
         self.hand_stopped = stopped = self.stop_hand()
@@ -888,8 +986,11 @@ class BridgeSession:
         )
 
     def run_failure(self, stats: Any) -> str | None:
-        """Why a run failed other than by a fault of the bridge, or ``None``: more than
-        ``max_overrun_fraction`` of its cycles overran their period."""
+        """Why a run failed other than by a fault of the bridge, or ``None``: the simulated
+        hand's process has gone, or more than ``max_overrun_fraction`` of its cycles overran
+        their period."""
+        if self.hand_process_lost is not None:
+            return f"{self.hand_process_lost}; the run ended"
         if stats.cycles and stats.overruns > self.config.max_overrun_fraction * stats.cycles:
             slowest = max(stats.overrun_stages, key=lambda k: stats.overrun_stages[k], default="")
             return (

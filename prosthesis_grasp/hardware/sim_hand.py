@@ -14,6 +14,7 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -383,6 +384,21 @@ class SimulatedMiaFirmware(BackgroundService):
                 self._next_stream = now + self._period
                 self._stream()
 
+    def log_since(self, since: int) -> tuple[list[tuple[float, Command]], dict[str, Any]]:
+        """The log's entries from the ``since``-th command executed (0: the first; those the
+        log no longer holds are left out) and the counters ``commands``, ``malformed``,
+        ``dropped_s`` and ``last_error``, read together."""
+        with self._lock:
+            log = list(self.log)
+            counters: dict[str, Any] = {
+                "commands": self.commands,
+                "malformed": self.malformed,
+                "dropped_s": self.dropped_s,
+                "last_error": self.last_error,
+            }
+        first = counters["commands"] - len(log)  # the index of log[0] among every command
+        return log[max(0, since - first) :], counters
+
     def _execute(self, command: Command) -> None:
         plant = self.plant
         if isinstance(command, KeepAliveCommand):
@@ -442,9 +458,12 @@ class SimulatedMiaFirmware(BackgroundService):
         return self
 
     def close(self) -> None:
-        """Stop and close the transport."""
-        self.stop()
-        self._transport.close()
+        """Stop and close the transport (closed also when the thread had failed, whose error
+        is then raised)."""
+        try:
+            self.stop()
+        finally:
+            self._transport.close()
 
 
 class PlantHand(HandInterface):

@@ -1,7 +1,9 @@
 """Bench: env throughput on Ray actors against one process and SubprocVecEnv, in one run.
 
-Every layout steps the training env (``mia_grasp``'s env id and settings) with the same seeded
-random actions, auto-resetting as PPO's rollouts do; the layouts take turns, round after round,
+Every layout steps the training env (``mia_grasp``'s env id and settings, on six seen objects
+whose scenes each env compiles before the timing: the steady state of a long run, not its first
+visit to each object) with the same seeded random actions, auto-resetting as PPO's rollouts
+do; the layouts take turns, round after round,
 and each figure is the median over the rounds, so a load change on the machine falls on all of
 them alike:
 
@@ -46,6 +48,8 @@ from prosthesis_grasp.training.vec import env_factories
 TARGET_EFFICIENCY = 0.85  # issue: at 2 workers on 2 cores against 2 x the single process
 TARGET_OVERHEAD = 0.10  # issue: Ray's per-step overhead, fraction of an env step, vs Subproc's
 PROJECTED_WORKERS = (1, 2, 8, 16, 32, 64)
+#: Seen objects of six categories the envs sample from, their scenes compiled before timing.
+WARM_OBJECTS = ("can_01", "box_05", "mug_00", "bottle_01", "bowl_02", "cylinder_02")
 
 
 class Layout:
@@ -57,6 +61,11 @@ class Layout:
         self.rng = np.random.default_rng(0)
         self.step_s: list[float] = []  # wall per vec step, one entry per round
         self.driver_cpu_s: list[float] = []  # driver CPU per vec step
+        # The first reset on each object compiles its scene and grasp candidates (0.1-0.4 s),
+        # which a long run pays once per object and env; warm them so that the rounds time the
+        # steady state (otherwise a lockstep vector waits for whichever env is compiling).
+        for name in WARM_OBJECTS:
+            venv.env_method("reset", options={"object": name})
         venv.seed(0)
         venv.reset()
 
@@ -113,8 +122,10 @@ def main() -> None:
     load_before = os.getloadavg()[0]
     config = load_config("mia_grasp")
 
+    env_kwargs = {**config.env_kwargs, "objects": list(WARM_OBJECTS)}
+
     def factories(n: int) -> list[Callable[[], Any]]:
-        return list(env_factories(config.env_id, config.env_kwargs, n, None))
+        return list(env_factories(config.env_id, env_kwargs, n, None))
 
     import ray as ray_module
 

@@ -54,7 +54,13 @@ from numpy.typing import ArrayLike, NDArray
 from prosthesis_grasp._checks import check_positive
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.perception.camera import IMAGE_FROM_MUJOCO_CAMERA, camera_id
-from prosthesis_grasp.perception.depth import DEFAULT_GEOM_GROUPS
+from prosthesis_grasp.perception.depth import (
+    DEFAULT_GEOM_GROUPS,
+    camera_world_pose,
+    checked_geom_groups,
+    checked_hidden_geoms,
+    group_mask,
+)
 from prosthesis_grasp.perception.intrinsics import Intrinsics
 
 __all__ = [
@@ -180,27 +186,16 @@ class VisibilityProbe:
                 f"object body must be a body id in [1, {model.nbody - 1}] (0 is the world); "
                 f"got {object_body!r}"
             )
-        groups = sorted({int(g) for g in geom_groups})
-        if not groups or groups[0] < 0 or groups[-1] >= _NUM_GROUPS:
-            raise ConfigError(
-                f"geom groups must be a non-empty set of integers in [0, {_NUM_GROUPS - 1}]; "
-                f"got {list(geom_groups)}"
-            )
-        free = [g for g in range(_NUM_GROUPS - 1, -1, -1) if g not in groups]
+        groups, free = checked_geom_groups(geom_groups)
         if not free:
             raise ConfigError(
                 "the object-only image needs a geom group the camera does not see; got geom "
-                f"groups {groups} (all {_NUM_GROUPS})"
+                f"groups {list(groups)} (all {_NUM_GROUPS})"
             )
-        hidden = np.unique(np.asarray(hidden_geoms, dtype=np.int64).ravel())
-        if hidden.size and (hidden[0] < 0 or hidden[-1] >= model.ngeom):
-            raise ConfigError(
-                f"hidden geom ids must lie in [0, {model.ngeom - 1}]; got {hidden.tolist()}"
-            )
+        hidden = checked_hidden_geoms(model, hidden_geoms)
         #: The group the rays skip: hidden and (for the object-only image) other geoms go there.
         self._unseen_group = free[0]
-        self.group_mask = np.zeros(_NUM_GROUPS, dtype=np.uint8)
-        self.group_mask[groups] = 1
+        self.group_mask = group_mask(groups)
         seen = np.isin(model.geom_group, groups)
         seen[hidden] = False
         on_object = np.isin(model.geom_bodyid, _subtree_bodies(model, int(object_body)))
@@ -208,7 +203,7 @@ class VisibilityProbe:
         self.object_geoms = np.flatnonzero(seen & on_object).astype(np.int32)
         if not self.object_geoms.size:
             raise ConfigError(
-                f"body {int(object_body)} has no geom in the camera's geom groups {groups}: "
+                f"body {int(object_body)} has no geom in the camera's geom groups {list(groups)}: "
                 "nothing of it can be seen"
             )
         self._is_object = np.zeros(model.ngeom + 1, dtype=bool)  # last entry: geom id -1
@@ -244,8 +239,7 @@ class VisibilityProbe:
 
     def camera_pose(self, data: mujoco.MjData) -> Pose:
         """The camera's world position (m) and rotation (MuJoCo camera frame to world)."""
-        cid = self.camera_id
-        return data.cam_xpos[cid].copy(), data.cam_xmat[cid].reshape(3, 3).copy()
+        return camera_world_pose(data, self.camera_id)
 
     def checked_pose(self, data: mujoco.MjData, pose: tuple[ArrayLike, ArrayLike] | None) -> Pose:
         """``pose`` (world position, m, and MuJoCo camera frame to world rotation) as float

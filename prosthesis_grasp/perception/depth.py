@@ -36,6 +36,10 @@ __all__ = [
     "DepthBackend",
     "GLDepthBackend",
     "RayCastDepthBackend",
+    "camera_world_pose",
+    "checked_geom_groups",
+    "checked_hidden_geoms",
+    "group_mask",
     "make_depth_backend",
 ]
 
@@ -43,6 +47,51 @@ __all__ = [
 #: group 2 and the collision hulls (group 3) stay unseen.
 DEFAULT_GEOM_GROUPS: tuple[int, ...] = (0, 1, 2)
 _NUM_GROUPS = 6  # mjNGROUP
+
+
+def checked_geom_groups(geom_groups: Sequence[int]) -> tuple[tuple[int, ...], list[int]]:
+    """The sorted geom groups a camera sees, and MuJoCo's other groups, highest first (where
+    geoms are moved to hide them).
+
+    Raises:
+        ConfigError: not a non-empty set of groups in ``[0, mjNGROUP - 1]``.
+    """
+    groups = sorted({int(g) for g in geom_groups})
+    if not groups or groups[0] < 0 or groups[-1] >= _NUM_GROUPS:
+        raise ConfigError(
+            f"geom groups must be a non-empty set of integers in [0, {_NUM_GROUPS - 1}]; "
+            f"got {list(geom_groups)}"
+        )
+    free = [g for g in range(_NUM_GROUPS - 1, -1, -1) if g not in groups]
+    return tuple(groups), free
+
+
+def group_mask(groups: Sequence[int]) -> NDArray[np.uint8]:
+    """``mj_multiRay``'s geom-group mask: 1 for each group in ``groups``."""
+    mask = np.zeros(_NUM_GROUPS, dtype=np.uint8)
+    mask[list(groups)] = 1
+    return mask
+
+
+def checked_hidden_geoms(model: mujoco.MjModel, hidden_geoms: ArrayLike) -> NDArray[np.int32]:
+    """The sorted unique geom ids to hide.
+
+    Raises:
+        ConfigError: an id outside ``[0, ngeom - 1]``.
+    """
+    hidden = np.unique(np.asarray(hidden_geoms, dtype=np.int64).ravel())
+    if hidden.size and (hidden[0] < 0 or hidden[-1] >= model.ngeom):
+        raise ConfigError(
+            f"hidden geom ids must lie in [0, {model.ngeom - 1}]; got {hidden.tolist()}"
+        )
+    return hidden.astype(np.int32)
+
+
+def camera_world_pose(
+    data: mujoco.MjData, camera_id: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A camera's world position (m) and rotation (MuJoCo camera frame to world)."""
+    return data.cam_xpos[camera_id].copy(), data.cam_xmat[camera_id].reshape(3, 3).copy()
 
 
 class DepthBackend(ABC):
@@ -78,22 +127,11 @@ class DepthBackend(ABC):
         self.camera_id = camera_id(model, camera)
         self.intrinsics = intrinsics
         self.max_depth = check_positive("maximum depth", max_depth, unit="m")
-        groups = sorted({int(g) for g in geom_groups})
-        if not groups or groups[0] < 0 or groups[-1] >= _NUM_GROUPS:
-            raise ConfigError(
-                f"geom groups must be a non-empty set of integers in [0, {_NUM_GROUPS - 1}]; "
-                f"got {list(geom_groups)}"
-            )
-        self.geom_groups = tuple(groups)
-        self.group_mask = np.zeros(_NUM_GROUPS, dtype=np.uint8)
-        self.group_mask[list(groups)] = 1
-        hidden = np.unique(np.asarray(hidden_geoms, dtype=np.int64).ravel())
-        if hidden.size and (hidden[0] < 0 or hidden[-1] >= model.ngeom):
-            raise ConfigError(
-                f"hidden geom ids must lie in [0, {model.ngeom - 1}]; got {hidden.tolist()}"
-            )
-        self.hidden_geoms = hidden.astype(np.int32)
-        free = [g for g in range(_NUM_GROUPS - 1, -1, -1) if g not in groups]
+        groups, free = checked_geom_groups(geom_groups)
+        self.geom_groups = groups
+        self.group_mask = group_mask(groups)
+        hidden = checked_hidden_geoms(model, hidden_geoms)
+        self.hidden_geoms = hidden
         if hidden.size and not free:
             raise ConfigError(
                 "hiding geoms needs a geom group the camera does not see; got geom groups "
@@ -118,8 +156,7 @@ class DepthBackend(ABC):
 
     def camera_pose(self, data: mujoco.MjData) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The camera's world position (m) and rotation (MuJoCo camera frame to world)."""
-        cid = self.camera_id
-        return data.cam_xpos[cid].copy(), data.cam_xmat[cid].reshape(3, 3).copy()
+        return camera_world_pose(data, self.camera_id)
 
     def render(
         self,

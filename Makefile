@@ -25,7 +25,7 @@ $(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install --quiet --constraint $(LOCK) pip
 	$(PIP) install --quiet "$(TORCH_SPEC)"
-	$(PIP) install --quiet --constraint $(LOCK) -e ".[dev,ray]"
+	$(PIP) install --quiet --constraint $(LOCK) -e ".[dev,ray,datasets]"
 	@touch $(STAMP)
 
 # Rewrite the lock from what .venv holds (after changing a dependency in pyproject.toml).

@@ -24,6 +24,7 @@ COMMAND_MODULES = (
     "prosthesis_grasp.trajectories.cli",
     "prosthesis_grasp.emg.cli",
     "prosthesis_grasp.training.cli",
+    "prosthesis_grasp.datasets.cli",
     "prosthesis_grasp.hardware.cli",
 )
 

@@ -65,6 +65,7 @@ __all__ = [
     "EpisodeRecord",
     "EvalResult",
     "PlannedEpisode",
+    "ResolvedAgent",
     "compare",
     "compare_records",
     "evaluate",
@@ -72,7 +73,9 @@ __all__ = [
     "make_plan",
     "pair_records",
     "parse_agent_spec",
+    "plan_objects_of",
     "plan_seed",
+    "resolve_agent",
     "run_episodes",
     "run_plan",
     "summarize",
@@ -504,6 +507,7 @@ def _worker_start(
     env_kwargs: Mapping[str, Any],
     torch_threads: int,
     max_steps: int,
+    wrap_env: Callable[[Any], Any] | None = None,
 ) -> None:
     """Initialise an evaluation worker; its env and agent are built on its first episode."""
     _WORKER.clear()
@@ -513,6 +517,7 @@ def _worker_start(
         env_kwargs=dict(env_kwargs),
         torch_threads=torch_threads,
         max_steps=max_steps,
+        wrap_env=wrap_env,
     )
 
 
@@ -526,6 +531,8 @@ def _worker_episode(planned: PlannedEpisode) -> EpisodeRecord:
 
             torch.set_num_threads(_WORKER["torch_threads"])
         env = make_single_env(_WORKER["env_id"], _WORKER["env_kwargs"])
+        if _WORKER["wrap_env"] is not None:
+            env = _WORKER["wrap_env"](env)
         _WORKER["env"] = env
         _WORKER["agent"] = _WORKER["spec"].build(env)
     return _run_episode(_WORKER["env"], _WORKER["agent"], planned, _WORKER["max_steps"])
@@ -544,6 +551,7 @@ def run_plan(
     env: Any = None,
     agent: Agent | None = None,
     ray_address: str | None = None,
+    wrap_env: Callable[[Any], Any] | None = None,
 ) -> list[EpisodeRecord]:
     """Run the plan with ``spec``'s agent on ``workers`` processes; return records in plan order.
 
@@ -556,10 +564,13 @@ def run_plan(
     put back into plan order, so the result equals a serial run's. A progress bar (on a
     terminal) advances as episodes finish; each is logged at ``INFO``. ``env`` (one local
     worker only) is an env built with these settings to run in, left open, and ``agent`` the
-    agent ``spec`` builds, already built.
+    agent ``spec`` builds, already built. ``wrap_env`` (local processes only, picklable for a
+    pool) wraps each worker's env before its agent is built, e.g. to record every step
+    (:mod:`prosthesis_grasp.datasets`).
 
     Raises:
-        ConfigError: ``workers`` not a positive integer, an empty plan, or a bad Ray address.
+        ConfigError: ``workers`` not a positive integer, an empty plan, a bad Ray address, or
+            ``wrap_env`` with a Ray address.
         ClusterError: the Ray cluster cannot be reached or lost a worker.
         DataFormatError: see :func:`run_episodes`.
     """
@@ -568,6 +579,11 @@ def run_plan(
     _positive("max_steps", max_steps)
     if not plan:
         raise ConfigError("the evaluation plan holds no episodes")
+    if ray_address is not None and wrap_env is not None:
+        raise ConfigError(
+            f"an env wrapper runs in local worker processes only; got one with Ray address "
+            f"{ray_address!r}"
+        )
     if ray_address is not None:
         from prosthesis_grasp.training.cluster import ray_cluster, ray_episodes
 
@@ -589,6 +605,8 @@ def run_plan(
             torch.set_num_threads(torch_threads)
         own = env is None
         run_env = make_single_env(env_id, env_kwargs) if env is None else env
+        if wrap_env is not None:
+            run_env = wrap_env(run_env)
         try:
             acting = spec.build(run_env) if agent is None else agent
             return run_episodes(run_env, acting, plan, max_steps=max_steps, description=description)
@@ -596,7 +614,9 @@ def run_plan(
             if own:
                 run_env.close()
     assert workers is not None
-    finished = _pool_episodes(spec, env_id, env_kwargs, plan, workers, torch_threads, max_steps)
+    finished = _pool_episodes(
+        spec, env_id, env_kwargs, plan, workers, torch_threads, max_steps, wrap_env
+    )
     return _collect(finished, len(plan), description)
 
 
@@ -608,6 +628,7 @@ def _pool_episodes(
     workers: int,
     torch_threads: int,
     max_steps: int,
+    wrap_env: Callable[[Any], Any] | None = None,
 ) -> Generator[tuple[int, EpisodeRecord], None, None]:
     """Yield ``(plan index, record)`` as a pool of spawned processes finishes the episodes; the
     pool's pending episodes are cancelled when the iterator is closed early."""
@@ -616,7 +637,7 @@ def _pool_episodes(
         max_workers=min(workers, len(plan)),
         mp_context=context,
         initializer=_worker_start,
-        initargs=(spec, env_id, dict(env_kwargs), torch_threads, max_steps),
+        initargs=(spec, env_id, dict(env_kwargs), torch_threads, max_steps, wrap_env),
     ) as pool:
         futures = {pool.submit(_worker_episode, planned): i for i, planned in enumerate(plan)}
         try:
@@ -918,6 +939,95 @@ def _policy_config(config_file: Path | None, source: Path) -> TrainConfig:
     return load_config(config_file)
 
 
+@dataclass(frozen=True)
+class ResolvedAgent:
+    """An agent and the training config whose env settings its episodes run with.
+
+    Attributes:
+        spec: how a worker process rebuilds the agent.
+        config: the policy's own training config, or the shipped :data:`BASELINE_CONFIG` for a
+            baseline (with its env id replaced by the one asked for).
+        name: the agent's label (``shipped``, the run's name, the baseline's name).
+        kind: ``ppo`` or ``baseline``.
+        source: the policy's model file, or the baseline's name.
+        loaded: the loaded policy (``None`` for a baseline).
+        monitor_dir: the trained run's episode logs, when it has them.
+    """
+
+    spec: AgentSpec
+    config: TrainConfig
+    name: str
+    kind: str
+    source: str
+    loaded: Any = None
+    monitor_dir: Path | None = None
+
+
+def plan_objects_of(env: Any, split: str, objects: Sequence[str] | None = None) -> list[str]:
+    """The objects of a plan on ``env``'s split: ``objects`` (a subset of the split's,
+    checked), or all of the split's in the env's order.
+
+    Raises:
+        UnknownNameError: an object not in the split (lists the split's objects).
+    """
+    split_objects = [str(n) for n in env.unwrapped.object_names]
+    for obj in objects or ():
+        if str(obj) not in split_objects:
+            raise UnknownNameError(
+                f"no object {str(obj)!r} in the {split} split; its objects are: "
+                f"{', '.join(split_objects)}"
+            )
+    return split_objects if objects is None else [str(n) for n in objects]
+
+
+def resolve_agent(
+    *,
+    policy: str | Path | None = None,
+    baseline: str | None = None,
+    env_id: str | None = None,
+) -> ResolvedAgent:
+    """The agent :func:`evaluate` runs for these arguments, with its config (a policy is loaded).
+
+    Raises:
+        ConfigError: both a policy and a baseline, a policy without its config, or an env id
+            other than the policy's.
+        UnknownNameError: an unknown baseline.
+        PolicyNotFoundError: no policy at ``policy`` (or none shipped yet).
+    """
+    from prosthesis_grasp.policies.baselines import BASELINES
+    from prosthesis_grasp.policies.loading import load_policy
+
+    if policy is not None and baseline is not None:
+        raise ConfigError(
+            f"give a policy or a baseline, not both; got policy {str(policy)!r} and "
+            f"baseline {baseline!r}"
+        )
+    if baseline is not None:
+        check_choice("baseline", baseline, BASELINES)
+        config = load_config(BASELINE_CONFIG, env_id=None)
+        if env_id is not None:
+            config = config.replace(env_id=env_id)
+        return ResolvedAgent(
+            AgentSpec("baseline", baseline), config, baseline, "baseline", baseline
+        )
+    loaded = load_policy(policy)
+    config = _policy_config(loaded.config_file, loaded.source)
+    if env_id is not None and env_id != config.env_id:
+        raise ConfigError(
+            f"policy {loaded.name!r} was trained on {config.env_id!r}; got env id {env_id!r}"
+        )
+    monitor = loaded.source.parent / "monitor"
+    return ResolvedAgent(
+        spec=AgentSpec("ppo", None if policy is None else str(policy)),
+        config=config,
+        name="shipped" if policy is None else loaded.name,
+        kind="ppo",
+        source=str(loaded.source),
+        loaded=loaded,
+        monitor_dir=monitor if any(monitor.glob("*.monitor.csv")) else None,
+    )
+
+
 def evaluate(
     out: Path,
     *,
@@ -970,9 +1080,6 @@ def evaluate(
         MissingExtraError: ``ray_address`` without Ray installed.
         ClusterError: the Ray cluster cannot be reached or lost a worker.
     """
-    from prosthesis_grasp.policies.baselines import BASELINES
-    from prosthesis_grasp.policies.loading import load_policy
-
     check_choice("split", split, SPLITS)
     if workers is None and ray_address is None:
         raise ConfigError("workers None (one per CPU of the cluster) needs a Ray address")
@@ -984,43 +1091,14 @@ def evaluate(
         parse_ray_address(ray_address)
         import_ray()
     _check_counts(episodes, episodes_per_object, seeds)
-    if policy is not None and baseline is not None:
-        raise ConfigError(
-            f"give a policy or a baseline, not both; got policy {str(policy)!r} and "
-            f"baseline {baseline!r}"
-        )
-    if baseline is None:
-        loaded = load_policy(policy)
-        config = _policy_config(loaded.config_file, loaded.source)
-        if env_id is not None and env_id != config.env_id:
-            raise ConfigError(
-                f"policy {loaded.name!r} was trained on {config.env_id!r}; got env id {env_id!r}"
-            )
-        spec = AgentSpec("ppo", None if policy is None else str(policy))
-        name = "shipped" if policy is None else loaded.name
-        kind, source = "ppo", str(loaded.source)
-        monitor = loaded.source.parent / "monitor"
-        monitor_dir = monitor if any(monitor.glob("*.monitor.csv")) else None
-    else:
-        check_choice("baseline", baseline, BASELINES)
-        config = load_config(BASELINE_CONFIG, env_id=None)
-        if env_id is not None:
-            config = config.replace(env_id=env_id)
-        spec = AgentSpec("baseline", baseline)
-        name, kind, source, monitor_dir = baseline, "baseline", baseline, None
+    resolved = resolve_agent(policy=policy, baseline=baseline, env_id=env_id)
+    spec, config, name = resolved.spec, resolved.config, resolved.name
+    kind, source, loaded = resolved.kind, resolved.source, resolved.loaded
     env_kwargs = {**config.env_kwargs, **dict(env_overrides or {}), "split": split}
     env: Any = make_single_env(config.env_id, env_kwargs)
     try:
-        base: Any = env.unwrapped
-        split_objects = [str(n) for n in base.object_names]
-        for obj in objects or ():
-            if str(obj) not in split_objects:
-                raise UnknownNameError(
-                    f"no object {str(obj)!r} in the {split} split; its objects are: "
-                    f"{', '.join(split_objects)}"
-                )
         plan = make_plan(
-            split_objects if objects is None else list(objects),
+            plan_objects_of(env, split, objects),
             base_seed,
             episodes=episodes,
             episodes_per_object=episodes_per_object,
@@ -1069,7 +1147,7 @@ def evaluate(
         "base_seed": base_seed,
         "git": git_info(),
     }
-    files = write_eval_outputs(Path(out), meta, records, summary, monitor_dir=monitor_dir)
+    files = write_eval_outputs(Path(out), meta, records, summary, monitor_dir=resolved.monitor_dir)
     meta_with_time = {**meta, "wall_time_s": wall, "workers": workers, "ray": ray_address}
     return EvalResult(meta=meta_with_time, records=records, summary=summary, files=files)
 

@@ -140,6 +140,13 @@ BENCHES: tuple[Bench, ...] = (
         ),
     ),
     Bench(
+        "record",
+        "record.py",
+        ("--objects", "4", "--per-object", "5", "--rounds", "3"),
+        "recording demonstrations as a Minari dataset against the same episodes without it",
+        (r"^ratio recorded", r"recorder's own time", r"^dataset:"),
+    ),
+    Bench(
         "peers",
         "peers.py",
         ("--steps", "500"),

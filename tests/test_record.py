@@ -21,6 +21,7 @@ from prosthesis_grasp.datasets import (
     load_demonstrations,
     record_demonstrations,
 )
+from prosthesis_grasp.datasets import record as record_module
 from prosthesis_grasp.datasets.record import import_minari
 from prosthesis_grasp.errors import ConfigError, DataFormatError, MissingExtraError
 from prosthesis_grasp.objects import Catalog
@@ -222,9 +223,13 @@ def test_metadata_names_the_env_agent_plan_and_episodes(
 
 
 # ------------------------------------------------------------------------------ workers
-def test_two_workers_record_what_one_does(recorded: tuple[Path, list[Any]], tmp_path: Path) -> None:
+def test_two_workers_record_what_one_does(
+    recorded: tuple[Path, list[Any]], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     one, _ = recorded
     two = tmp_path / "two"
+    # Written one episode per batch here (32 in the fixture): the batching changes nothing.
+    monkeypatch.setattr(record_module, "_WRITE_BATCH", 1)
     result = record_demonstrations(two, AGENT, 2, objects=_objects(2), workers=2, base_seed=3)
     assert [r.object for r in result.records] == _objects(2)
     a, b = load_demonstrations(one), load_demonstrations(two)

@@ -107,6 +107,10 @@ EPISODE_METADATA_KEYS = (
 #: The spool folder inside ``DIR`` where workers leave finished episodes until they are
 #: written into the dataset in plan order.
 _SPOOL = ".record-spool"
+#: Episodes written to the HDF5 file at a time: one opening of the file and one rewrite of
+#: ``metadata.json`` per batch, a batch's arrays in memory (about 0.6 MB per 70-step episode
+#: of the default observation).
+_WRITE_BATCH = 32
 _UNSAFE = re.compile(r"[^A-Za-z0-9_]+")
 
 
@@ -517,6 +521,7 @@ def _write_dataset(
         }
     )
     episode_metadata = []
+    batch: list[Any] = []
     for index, (planned, record) in enumerate(zip(plan, records, strict=True)):
         arrays = _read_spooled(spool.path(planned.object, planned.reset_seed))
         observations = {
@@ -524,18 +529,22 @@ def _write_dataset(
             for key in arrays
             if key.startswith("observations/")
         }
-        buffer = EpisodeBuffer(
-            id=index,
-            seed=planned.reset_seed,
-            options={"object": planned.object},
-            observations=observations,
-            actions=arrays["actions"],
-            rewards=arrays["rewards"],
-            terminations=arrays["terminations"],
-            truncations=arrays["truncations"],
+        batch.append(
+            EpisodeBuffer(
+                id=index,
+                seed=planned.reset_seed,
+                options={"object": planned.object},
+                observations=observations,
+                actions=arrays["actions"],
+                rewards=arrays["rewards"],
+                terminations=arrays["terminations"],
+                truncations=arrays["truncations"],
+            )
         )
-        storage.update_episodes([buffer])
         episode_metadata.append(_episode_metadata(index, record, float(arrays["scale"])))
+        if len(batch) == _WRITE_BATCH or index == len(plan) - 1:
+            storage.update_episodes(batch)
+            batch = []
     storage.update_episode_metadata(episode_metadata, range(len(plan)))
     return data_path
 

@@ -1,6 +1,6 @@
 # Two commands do all set-up on a fresh machine: `make demo` and `make test`.
 # Each creates .venv when missing, installs torch first (CPU build by default; override
-# TORCH_SPEC for a GPU build), then the package with its dev and ray extras at the exact versions
+# TORCH_SPEC for a GPU build), then the package with its dev, ray and datasets extras at the exact versions
 # of constraints.txt, then the system libraries. `make lock` rewrites constraints.txt from .venv.
 
 SHELL := /bin/bash

@@ -1,5 +1,10 @@
 """Loading trained PPO policies (run directories, checkpoints, the shipped policy) for inference.
 
+A run directory of an offline learner (behaviour cloning, ACT: ``training/offline.py``) holds
+``policy.pt`` in place of ``model.zip``; :func:`load_policy` loads it the same way, as a
+:class:`LoadedPolicy` whose ``model`` is a ``policies.bc.OfflineModel`` (which normalises its
+own inputs, so there is no ``vecnormalize.pkl``).
+
 A policy carries its observation contract
 (:class:`~prosthesis_grasp.envs.contract.ObservationContract`): the ``contract.json`` beside its
 ``model.zip`` (written by ``prosthesis-grasp train``), else the contract derived from the env
@@ -30,6 +35,7 @@ __all__ = [
     "CONTRACT_FILE",
     "MODEL_FILE",
     "NORM_FILE",
+    "OFFLINE_MODEL_FILE",
     "SHIPPED_DIR",
     "LoadedPolicy",
     "PolicyNotFoundError",
@@ -47,6 +53,9 @@ CONFIG_FILE = "config.yaml"
 #: The policy's observation contract (``prosthesis_grasp.envs.contract.CONTRACT_FILE``; named
 #: here too so that loading a policy's files does not import the envs).
 CONTRACT_FILE = "contract.json"
+#: An offline learner's network (``policies/bc.py``'s ``OFFLINE_MODEL_FILE``; named here too so
+#: that finding a policy's files does not import torch).
+OFFLINE_MODEL_FILE = "policy.pt"
 
 logger = logging.getLogger(__name__)
 
@@ -267,6 +276,8 @@ def _resolve(path: Path) -> tuple[Path, Path, Path | None, Path]:
     its contract belongs)."""
     if path.is_dir():
         model = path / MODEL_FILE
+        if not model.is_file() and (path / OFFLINE_MODEL_FILE).is_file():
+            model = path / OFFLINE_MODEL_FILE  # an offline learner's run (training/offline.py)
         if not model.is_file():
             raise PolicyNotFoundError(
                 f"no policy in {str(path)!r}: it holds no {MODEL_FILE}; give a run directory "
@@ -284,8 +295,17 @@ def _resolve(path: Path) -> tuple[Path, Path, Path | None, Path]:
             run = path.parent
         config = run / CONFIG_FILE
         return path, norm, config if config.is_file() else None, run / CONTRACT_FILE
+    if path.is_file() and path.name == OFFLINE_MODEL_FILE:
+        config = path.parent / CONFIG_FILE
+        return (
+            path,
+            path.with_name(NORM_FILE),
+            config if config.is_file() else None,
+            (path.parent / CONTRACT_FILE),
+        )
     raise PolicyNotFoundError(
-        f"no policy at {str(path)!r}; give a run directory (holding {MODEL_FILE}) or a model .zip"
+        f"no policy at {str(path)!r}; give a run directory (holding {MODEL_FILE} or "
+        f"{OFFLINE_MODEL_FILE}) or a model .zip"
     )
 
 
@@ -411,7 +431,8 @@ def _trained_unnormalised(config_file: Path | None) -> bool:
 
 
 def load_policy(path: str | Path | None = None, *, normalize: bool | None = None) -> LoadedPolicy:
-    """Load a policy from a run directory, a model / checkpoint ``.zip``, or the shipped one.
+    """Load a policy from a run directory, a model / checkpoint ``.zip``, or the shipped one
+    (or an offline learner's run directory or ``policy.pt``: see the module docstring).
 
     A run directory's ``vecnormalize.pkl`` (a checkpoint's ``*_vecnormalize_<N>_steps.pkl``
     beside it) is loaded with ``VecNormalize.load``: a policy trained on normalised
@@ -436,6 +457,14 @@ def load_policy(path: str | Path | None = None, *, normalize: bool | None = None
     """
     folder = shipped_policy_dir() if path is None else Path(path)
     model_file, norm_file, config_file, contract_file = _resolve(folder)
+    if model_file.name == OFFLINE_MODEL_FILE:
+        # An offline learner (BC, ACT): its network normalises its own state inputs.
+        from prosthesis_grasp.policies.bc import load_offline_model
+
+        offline = load_offline_model(model_file)
+        contract = _policy_contract(model_file, contract_file, config_file, offline)
+        run_name = folder.name if folder.is_dir() else model_file.parent.name
+        return LoadedPolicy(offline, None, config_file, model_file, run_name, contract)
     model = _load_model(model_file)
     contract = _policy_contract(model_file, contract_file, config_file, model)
     normalizer = None

@@ -80,6 +80,15 @@ def _train(args: argparse.Namespace) -> int:
             "its envs with --n-envs and --vec-env"
         )
     config = load_config(args.config, env_id=args.env, overrides=overrides)
+    if config.algo != "ppo":
+        return _train_offline(args, config)
+    if args.dataset is not None:
+        raise ConfigError(
+            f"--dataset {args.dataset} is an offline learner's (algo: bc or act); config "
+            f"{args.config!r} trains PPO (algo: ppo)"
+        )
+    if args.timesteps is None:
+        raise ConfigError("--timesteps (total env steps) is required to train PPO (algo: ppo)")
     with _log_progress(args.verbose):
         result = train(
             config,
@@ -97,6 +106,43 @@ def _train(args: argparse.Namespace) -> int:
     print(
         f"trained {result.timesteps} steps in {result.wall_time_s:.1f} s; run directory "
         f"{result.run_dir}"
+    )
+    return 0
+
+
+def _train_offline(args: argparse.Namespace, config: Any) -> int:
+    """``train`` of an offline learner (``algo: bc`` / ``act``, ``training/offline.py``)."""
+    from prosthesis_grasp.training.offline import train_offline
+
+    online = {
+        "--timesteps": args.timesteps,
+        "--resume": args.resume,
+        "--ray": args.ray,
+        "--workers": args.workers,
+        "--n-envs": args.n_envs,
+        "--vec-env": args.vec_env,
+    }
+    given = [f"{name} {value}" for name, value in online.items() if value is not None]
+    if given:
+        raise ConfigError(
+            f"{', '.join(given)}: options of PPO's online training; config {args.config!r} "
+            f"trains {config.algo} offline on a dataset for offline.epochs passes (give "
+            "--dataset DIR, --seed, --out, --eval-episodes, --set)"
+        )
+    with _log_progress(args.verbose):
+        result = train_offline(
+            config,
+            args.seed,
+            args.out,
+            dataset=args.dataset,
+            eval_episodes=args.eval_episodes,
+            argv=list(sys.argv),
+        )
+    figures = result.figures
+    print(
+        f"trained {figures['algo']} for {figures['epochs']} epochs on {figures['samples']} "
+        f"samples in {figures['wall_time_s']:.1f} s (loss {figures['initial_loss']:.4g} -> "
+        f"{figures['final_loss']:.4g}); run directory {result.run_dir}"
     )
     return 0
 
@@ -240,12 +286,24 @@ def _add_agent_options(
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``train``, ``eval`` and ``robustness``."""
-    train = subparsers.add_parser("train", help="train PPO on fused point clouds")
+    train = subparsers.add_parser(
+        "train", help="train PPO on fused point clouds, or BC / ACT on a recorded dataset"
+    )
     train.add_argument(
-        "--config", default="mia_grasp", help="YAML config path or shipped name (mia_grasp)"
+        "--config",
+        default="mia_grasp",
+        help="YAML config path or shipped name (mia_grasp; offline_bc, offline_act)",
     )
     train.add_argument("--env", default=None, help="env id block of the config (if several)")
-    train.add_argument("--timesteps", type=int, required=True, help="total env steps")
+    train.add_argument(
+        "--timesteps", type=int, default=None, help="total env steps (PPO; required there)"
+    )
+    train.add_argument(
+        "--dataset",
+        type=Path,
+        default=None,
+        help="recorded dataset (`record --out`) of an offline config (algo: bc or act)",
+    )
     train.add_argument("--seed", type=int, default=0, help="seed of PPO, torch and the envs")
     train.add_argument("--n-envs", type=int, default=None, help="parallel envs (config default)")
     train.add_argument(

@@ -39,6 +39,7 @@ from prosthesis_grasp._paths import resource_dir
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 
 __all__ = [
+    "ALGOS",
     "CONFIG_DIR",
     "DEFAULT_ENV_ID",
     "VEC_ENVS",
@@ -57,6 +58,9 @@ DEFAULT_ENV_ID = "prosthesis_grasp/MiaGrasp-v1"
 #: Vectorised env kinds: ``dummy`` steps the envs in turn in this process, ``subproc`` runs one
 #: process per env.
 VEC_ENVS = ("dummy", "subproc")
+#: Learners a config may name (``algo``): PPO online, behaviour cloning and ACT-style action
+#: chunking offline from a recorded dataset (``training/offline.py``).
+ALGOS = ("ppo", "bc", "act")
 #: Keyword arguments ``gymnasium.make`` takes itself, besides the env constructor's.
 MAKE_KEYWORDS = ("max_episode_steps", "disable_env_checker")
 
@@ -174,7 +178,8 @@ def check_env_kwargs(env_id: str, kwargs: Mapping[str, Any], what: str = "env_kw
 
 @dataclass(frozen=True)
 class TrainConfig:
-    """Everything a PPO run needs besides the step budget and the seed.
+    """Everything a PPO run (or an offline learner's, ``algo``) needs besides the step budget
+    and the seed.
 
     Attributes:
         env_id: gymnasium id of the environment.
@@ -219,6 +224,17 @@ class TrainConfig:
             envs, the baseline labels the states it visits, the policy is refitted on all
             labels (0: behaviour cloning only).
         warm_start_dagger_steps: env steps (summed over envs) of each DAgger round.
+        algo: the learner: ``ppo`` (online, the fields above), or ``bc`` / ``act`` (offline
+            from ``dataset``, with the hyperparameters of ``offline``; of the fields above they
+            use ``env_id``, ``env_kwargs``, ``point_hidden``, ``state_hidden``,
+            ``learning_rate``, ``batch_size``, ``max_grad_norm``, ``torch_threads``,
+            ``eval_episodes`` and ``eval_seeds``).
+        dataset: the recorded dataset an offline learner trains on (the folder
+            ``prosthesis-grasp record --out`` wrote); ``train --dataset`` sets it. Only with
+            ``bc`` / ``act``.
+        offline: the offline learner's own hyperparameters
+            (:class:`~prosthesis_grasp.training.offline.OfflineConfig`'s fields); only with
+            ``bc`` / ``act``.
 
     Raises:
         ConfigError: a value of the wrong type (the message names the key, the value and the
@@ -262,6 +278,9 @@ class TrainConfig:
     warm_start_epochs: int = 10
     warm_start_dagger_rounds: int = 0
     warm_start_dagger_steps: int = 0
+    algo: str = "ppo"
+    dataset: str | None = None
+    offline: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for name, value in _check_types(self).items():
@@ -269,6 +288,8 @@ class TrainConfig:
         if not self.env_id:
             raise ConfigError(f"env_id must be a non-empty string; got {self.env_id!r}")
         object.__setattr__(self, "env_kwargs", dict(self.env_kwargs))
+        object.__setattr__(self, "offline", dict(self.offline))
+        self._check_algo()
         object.__setattr__(self, "env_variants", tuple(dict(v) for v in self.env_variants))
         _positive_int("n_envs", self.n_envs)
         check_choice("vec_env kind", self.vec_env, VEC_ENVS)
@@ -325,6 +346,27 @@ class TrainConfig:
         check_env_kwargs(self.env_id, self.env_kwargs)
         for i, variant in enumerate(self.env_variants):
             check_env_kwargs(self.env_id, variant, f"env_variants[{i}]")
+
+    def _check_algo(self) -> None:
+        """The learner's name, and its dataset and offline block (offline learners only)."""
+        check_choice("algo", self.algo, ALGOS)
+        if self.algo == "ppo":
+            given = [name for name in ("dataset", "offline") if getattr(self, name)]
+            if given:
+                values = ", ".join(f"{n}={getattr(self, n)!r}" for n in given)
+                verb, them = ("belongs", "it") if len(given) == 1 else ("belong", "them")
+                raise ConfigError(
+                    f"{' and '.join(given)} {verb} to an offline learner (algo: bc or act); "
+                    f"got {them} with algo: ppo ({values})"
+                )
+            return
+        if self.dataset is not None and not self.dataset:
+            raise ConfigError("dataset must be a folder path or null; got an empty string")
+        # The offline block is checked by its own dataclass (strict types, ranges), here so
+        # that a bad block fails when the config is made, before anything is written.
+        from prosthesis_grasp.training.offline import OfflineConfig
+
+        OfflineConfig.from_dict(self.algo, self.offline)
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> TrainConfig:

@@ -285,6 +285,12 @@ def train(
         MissingExtraError: ``ray_address`` without Ray installed.
         ClusterError: the Ray cluster cannot be reached, lacks the CPUs or lost a worker.
     """
+    if config.algo != "ppo":
+        raise ConfigError(
+            f"train() runs PPO; the config's algo is {config.algo!r}, an offline learner: "
+            "train it with prosthesis_grasp.training.offline.train_offline (the same "
+            "`prosthesis-grasp train --config ... --dataset DIR` command)"
+        )
     if isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1:
         raise ConfigError(f"timesteps must be a positive integer; got {timesteps!r}")
     if ray_address is None:

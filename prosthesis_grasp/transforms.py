@@ -8,6 +8,7 @@ and :func:`quat_from_scipy`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,10 @@ __all__ = [
     "quat_normalize",
     "quat_to_matrix",
     "quat_to_scipy",
+    "unit_matrix_to_quat",
+    "unit_quat_multiply",
+    "unit_quat_slerp",
+    "unit_quat_to_matrix",
 ]
 
 #: Largest deviation of a quaternion's norm from 1 that :func:`quat_normalize` accepts silently.
@@ -104,6 +109,131 @@ def quat_conjugate(quat: ArrayLike) -> NDArray[np.float64]:
     """Return the inverse rotation of unit quaternion(s), w-x-y-z."""
     q = quat_normalize(quat)
     return q * np.array([1.0, -1.0, -1.0, -1.0])
+
+
+# ------------------------------------------------------------------ unchecked, for hot paths
+# The functions below compute what the checked ones above do (to rounding, < 1e-15; not to the
+# last bit) on values the caller has already checked: unit quaternions, proper rotation
+# matrices. They skip the input checks and scipy's Rotation objects, whose construction
+# dominates on the short arrays of one trajectory, and work on one quaternion in plain floats
+# (numpy's per-call overhead, about 1 us an operation, is most of the cost on 4 numbers).
+# Measured (this machine, quiet): quat_to_matrix of a 60-sample trajectory 38 us,
+# unit_quat_to_matrix 12 us; of one quaternion 30 us against 2 us; matrix_to_quat of one
+# matrix 45 us, unit_matrix_to_quat 4 us. Keep the checked functions at public boundaries and
+# use these inside, after the check.
+
+
+def _canonical(q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``q / |q|`` with ``w >= 0``, the operations of :func:`quat_normalize` without its
+    checks (the caller's quaternions are finite and of non-zero norm)."""
+    # np.linalg.norm(q, axis=-1, keepdims=True) is this expression for real arrays.
+    q = q / np.sqrt(np.add.reduce(q * q, axis=-1, keepdims=True))
+    return np.where(q[..., :1] < 0.0, -q, q)
+
+
+def _canonical_one(w: float, x: float, y: float, z: float) -> NDArray[np.float64]:
+    """:func:`_canonical` of one quaternion given as floats."""
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    sign = -1.0 if w / n < 0.0 else 1.0
+    return np.array([sign * (w / n), sign * (x / n), sign * (y / n), sign * (z / n)])
+
+
+def unit_quat_to_matrix(quat: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`quat_to_matrix` of unit w-x-y-z quaternion(s) ``(..., 4)``, without checks."""
+    q = np.asarray(quat, dtype=np.float64)
+    if q.ndim == 1:
+        w, x, y, z = q.tolist()
+    else:
+        w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    x2, y2, z2, w2 = x * x, y * y, z * z, w * w
+    xy, zw, xz, yw, yz, xw = x * y, z * w, x * z, y * w, y * z, x * w
+    # scipy's as_matrix, term for term.
+    elements = (
+        x2 - y2 - z2 + w2,
+        2 * (xy - zw),
+        2 * (xz + yw),
+        2 * (xy + zw),
+        -x2 + y2 - z2 + w2,
+        2 * (yz - xw),
+        2 * (xz - yw),
+        2 * (yz + xw),
+        -x2 - y2 + z2 + w2,
+    )
+    if q.ndim == 1:
+        return np.array(elements).reshape(3, 3)
+    return np.stack(elements, axis=-1).reshape(*q.shape[:-1], 3, 3)
+
+
+def unit_matrix_to_quat(matrix: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`matrix_to_quat` of one proper rotation matrix ``(3, 3)``, without checks:
+    scipy's branch on the largest of the diagonal and the trace, in plain floats."""
+    m = np.asarray(matrix, dtype=np.float64).tolist()
+    m00, m11, m22 = m[0][0], m[1][1], m[2][2]
+    trace = m00 + m11 + m22
+    decision = (m00, m11, m22, trace)
+    choice = decision.index(max(decision))  # the first of equals, as numpy's argmax
+    if choice == 3:
+        x, y, z, w = m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], 1 + trace
+    else:
+        i = choice
+        j, k = (i + 1) % 3, (i + 2) % 3
+        xyz = [0.0, 0.0, 0.0]
+        xyz[i] = 1 - trace + 2 * m[i][i]
+        xyz[j] = m[j][i] + m[i][j]
+        xyz[k] = m[k][i] + m[i][k]
+        x, y, z = xyz
+        w = m[k][j] - m[j][k]
+    return _canonical_one(w, x, y, z)
+
+
+def _product(w1, x1, y1, z1, w2, x2, y2, z2):  # type: ignore[no-untyped-def]
+    """The Hamilton product's components, for floats or arrays alike."""
+    return (
+        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+    )
+
+
+def unit_quat_multiply(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`quat_multiply` of unit quaternions (broadcast over ``(..., 4)``), without checks."""
+    if a.ndim == 1 and b.ndim == 1:
+        return _canonical_one(*_product(*a.tolist(), *b.tolist()))
+    w1, x1, y1, z1 = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    w2, x2, y2, z2 = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    return _canonical(np.stack(_product(w1, x1, y1, z1, w2, x2, y2, z2), axis=-1))
+
+
+def _rotation_angle_axis(q: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+    """Angle (rad, in [0, pi]) and unit axis of one unit quaternion, the shorter way round
+    (scipy's ``as_rotvec`` convention); axis zero for no rotation."""
+    w, x, y, z = q.tolist()
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    sin_half = math.sqrt(x * x + y * y + z * z)
+    if sin_half == 0.0:
+        return 0.0, np.zeros(3)
+    return 2.0 * math.atan2(sin_half, w), np.array([x / sin_half, y / sin_half, z / sin_half])
+
+
+def unit_quat_slerp(
+    q0: NDArray[np.float64], q1: NDArray[np.float64], fractions: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Slerp between two unit quaternions at ``fractions`` (``(N,)``, in [0, 1]), without
+    checks; what ``scipy.spatial.transform.Slerp([0, 1], ...)(fractions)`` gives (the shorter
+    way round), as ``(N, 4)`` w-x-y-z with ``w >= 0``, and the whole turn's rotation vector in
+    the world frame (axis times angle, rad: ``q1 q0^-1`` as a rotation vector)."""
+    conj0 = q0 * np.array([1.0, -1.0, -1.0, -1.0])
+    # The turn in q0's frame: q0^-1 q1 (scipy's r0.inv() * r1), applied as a fraction of it.
+    angle, axis = _rotation_angle_axis(unit_quat_multiply(conj0, q1))
+    half = 0.5 * angle * np.asarray(fractions, dtype=np.float64)
+    partial = np.empty((len(half), 4))
+    partial[:, 0] = np.cos(half)
+    partial[:, 1:] = np.sin(half)[:, None] * axis
+    quats = unit_quat_multiply(q0, partial)
+    world_angle, world_axis = _rotation_angle_axis(unit_quat_multiply(q1, conj0))
+    return quats, world_angle * world_axis
 
 
 @dataclass(frozen=True)

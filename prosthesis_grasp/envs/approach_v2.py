@@ -47,6 +47,7 @@ from prosthesis_grasp.trajectories.grasps import (
     GraspConfig,
     GraspSet,
     HandGeometry,
+    HandPoints,
     ObjectGeometry,
     sample_grasp_trajectory,
     synthesize_grasps,
@@ -90,11 +91,12 @@ class GraspSynthesisApproach:
             config = dataclasses.replace(config, pregrasp_distance=V2_TRAJECTORY.pregrasp_distance)
         self.config = dataclasses.replace(config, control_rate=control_rate)
         self.grasp = grasp or GraspConfig()
-        self._hands: dict[str, tuple[HandGeometry, NDArray[np.float64]]] = {}
+        self._hands: dict[str, tuple[HandGeometry, HandPoints]] = {}
         self._objects: dict[tuple[str, float], tuple[ObjectGeometry, GraspSet]] = {}
 
-    def _hand(self, ctx: ApproachContext) -> tuple[HandGeometry, NDArray[np.float64]]:
-        """The open hand in the grasp frame and its points in the root frame, once per hand."""
+    def _hand(self, ctx: ApproachContext) -> tuple[HandGeometry, HandPoints]:
+        """The open hand in the grasp frame and its points in the root frame (subsampled for
+        the path checks), once per hand."""
         cached = self._hands.get(ctx.hand.name)
         if cached is None:
             model, data, scene, hand = ctx.scene.model, ctx.data, ctx.scene, ctx.hand
@@ -117,7 +119,7 @@ class GraspSynthesisApproach:
                 aperture=hand.max_aperture,
                 closing_points=np.vstack(closing) if closing else np.empty((0, 3)),
             )
-            cached = (geometry, root_points)
+            cached = (geometry, HandPoints.of(root_points, self.grasp.path_points))
             self._hands[hand.name] = cached
         return cached
 
@@ -156,12 +158,12 @@ class GraspSynthesisApproach:
 
     def sample(self, ctx: ApproachContext, rng: np.random.Generator) -> ApproachPlan:
         """Choose a grasp that suits a dome start and sample a clear reach to it."""
-        _, root_points = self._hand(ctx)
+        _, hand_points = self._hand(ctx)
         geometry, candidates = self._object(ctx)
         result = sample_grasp_trajectory(
             candidates,
             geometry,
-            root_points,
+            hand_points,
             self.config,
             rng,
             grasp=self.grasp,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.special import comb
@@ -36,10 +38,35 @@ def bernstein_basis(order: int, u: ArrayLike) -> NDArray[np.float64]:
     """
     if int(order) != order or order < 0:
         raise ConfigError(f"Bezier order must be a non-negative integer; got {order!r}")
-    values = _params(u)[..., None]
+    return _basis(int(order), _params(u))
+
+
+@functools.cache
+def _exponents(order: int) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """``i``, ``order - i`` and ``C(order, i)`` as float arrays, once per order (scipy's comb is
+    a ufunc call with argument handling: 16 us a call)."""
     i = np.arange(order + 1, dtype=np.float64)
-    coefficients = comb(order, i, exact=False)
-    return coefficients * np.power(values, i) * np.power(1.0 - values, order - i)
+    for array in (i, order - i, coefficients := comb(order, i, exact=False)):
+        array.flags.writeable = False
+    return i, order - i, coefficients
+
+
+def _basis(order: int, u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`bernstein_basis` of checked parameters (same operations, no checks)."""
+    i, rest, coefficients = _exponents(order)
+    values = u[..., None]
+    return coefficients * np.power(values, i) * np.power(1.0 - values, rest)
+
+
+@functools.cache
+def _grid_basis(order: int, n_samples: int) -> NDArray[np.float64]:
+    """The Bernstein basis at ``np.linspace(0, 1, n_samples)``, ``(n_samples, order + 1)``,
+    computed once per (order, samples) and read-only. A trajectory evaluates its curve on the
+    same grids every time (the arc-length table, the table check): 513 powers per control
+    point, 60-90 us a call, now a cached matrix (the same numbers, so the same curve)."""
+    basis = _basis(order, np.linspace(0.0, 1.0, n_samples))
+    basis.flags.writeable = False
+    return basis
 
 
 def _controls(control_points: ArrayLike) -> NDArray[np.float64]:
@@ -81,9 +108,17 @@ def arc_length_table(
     """
     if n_samples < 2:
         raise ConfigError(f"n_samples must be at least 2; got {n_samples!r}")
+    points = _controls(control_points)
+    return _arc_length_table(points, int(n_samples))
+
+
+def _arc_length_table(
+    points: NDArray[np.float64], n_samples: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`arc_length_table` of checked control points, on the cached grid basis."""
     u = np.linspace(0.0, 1.0, n_samples)
-    points = bezier(control_points, u)
-    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    curve = _grid_basis(points.shape[0] - 1, n_samples) @ points
+    steps = np.linalg.norm(np.diff(curve, axis=0), axis=1)
     return u, np.concatenate([[0.0], np.cumsum(steps)])
 
 
@@ -123,16 +158,33 @@ def random_control_points(
         raise ConfigError(f"n_intermediate must be a non-negative integer; got {n_intermediate!r}")
     if not np.isfinite(spread) or spread < 0.0:
         raise ConfigError(f"spread must be finite and non-negative; got {spread!r}")
+    axis = None
+    if approach_length > 0.0:
+        if approach_axis is None:
+            raise ConfigError("approach_axis is required when approach_length > 0")
+        axis = as_array("approach axis", approach_axis, (3,))
+    return _random_control_points(p0, p1, int(n_intermediate), spread, rng, axis, approach_length)
+
+
+def _random_control_points(
+    p0: NDArray[np.float64],
+    p1: NDArray[np.float64],
+    n_intermediate: int,
+    spread: float,
+    rng: np.random.Generator,
+    approach_axis: NDArray[np.float64] | None,
+    approach_length: float,
+) -> NDArray[np.float64]:
+    """:func:`random_control_points` of checked arguments (the same operations and draws,
+    without the checks: 50 us a call)."""
     distance = float(np.linalg.norm(p1 - p0))
     fractions = np.arange(1, n_intermediate + 1) / (n_intermediate + 1)
     middle = p0 + fractions[:, None] * (p1 - p0)
     middle = middle + rng.normal(0.0, spread * distance, size=(n_intermediate, 3))
     parts = [p0[None], middle]
     if approach_length > 0.0:
-        if approach_axis is None:
-            raise ConfigError("approach_axis is required when approach_length > 0")
-        axis = as_array("approach axis", approach_axis, (3,))
-        axis = axis / np.linalg.norm(axis)
+        assert approach_axis is not None  # checked by the caller
+        axis = approach_axis / np.linalg.norm(approach_axis)
         parts.append((p1 - approach_length * axis)[None])
     parts.append(p1[None])
     return np.concatenate(parts, axis=0)

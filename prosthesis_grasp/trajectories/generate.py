@@ -13,10 +13,10 @@ from scipy.spatial.transform import Rotation, Slerp
 from prosthesis_grasp._checks import as_array, check_range
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.trajectories.bezier import (
-    arc_length_table,
-    bezier,
-    bezier_derivative,
-    random_control_points,
+    _arc_length_table,
+    _basis,
+    _grid_basis,
+    _random_control_points,
 )
 from prosthesis_grasp.trajectories.config import TrajectoryConfig
 from prosthesis_grasp.trajectories.fov import CameraView, in_field_of_view
@@ -30,9 +30,21 @@ from prosthesis_grasp.trajectories.poses import (
     object_center,
     sample_start_positions,
 )
-from prosthesis_grasp.trajectories.timing import PEAK_SPEED_FACTOR, phase, phase_rate
-from prosthesis_grasp.trajectories.trajectory import WORKSPACE_LIMIT, Trajectory, root_from_tool
-from prosthesis_grasp.transforms import Pose, matrix_to_quat, quat_from_scipy, quat_to_scipy
+from prosthesis_grasp.trajectories.timing import PEAK_SPEED_FACTOR, _phase_and_rate
+from prosthesis_grasp.trajectories.trajectory import (
+    WORKSPACE_LIMIT,
+    Trajectory,
+    _root_from_tool,
+    root_from_tool,
+)
+from prosthesis_grasp.transforms import (
+    Pose,
+    matrix_to_quat,
+    quat_from_scipy,
+    quat_to_scipy,
+    unit_quat_slerp,
+    unit_quat_to_matrix,
+)
 
 __all__ = ["as_generator", "plan_trajectory", "sample_trajectories", "sample_trajectory"]
 
@@ -65,33 +77,56 @@ def _segment_steps(duration: float, rate: float) -> int:
 
 def _approach(
     controls: NDArray[np.float64],
+    arc_table: tuple[NDArray[np.float64], NDArray[np.float64]],
     q0: NDArray[np.float64],
     q1: NDArray[np.float64],
     profile: str,
     duration: float,
     t: NDArray[np.float64],
+    fast_rotations: bool = False,
 ) -> tuple[NDArray[np.float64], ...]:
-    """Tool positions, quaternions, velocities and angular velocities along the approach."""
-    u_table, s_table = arc_length_table(controls, _ARC_SAMPLES)
+    """Tool positions, quaternions, velocities and angular velocities along the approach.
+
+    ``arc_table`` is the controls' :func:`~prosthesis_grasp.trajectories.bezier.
+    arc_length_table` (the caller has it already). Inputs are checked by the caller: the
+    curve and the timing are evaluated without the public functions' checks (the same
+    operations, so the same numbers), the slerp with scipy's Slerp or, with
+    ``fast_rotations``, :func:`~prosthesis_grasp.transforms.unit_quat_slerp` (:func:`_try_plan`).
+    """
+    u_table, s_table = arc_table
     length = float(s_table[-1])
     tau = t / duration
-    s = phase(profile, tau)
-    s_dot = phase_rate(profile, tau) / duration  # 1/s
+    s, rate = _phase_and_rate(profile, tau)
+    s_dot = rate / duration  # 1/s
     u = np.interp(s * length, s_table, u_table)
-    positions = bezier(controls, u)
-    tangent = bezier_derivative(controls, u)
+    order = controls.shape[0] - 1
+    positions = _basis(order, u) @ controls
+    tangent = _basis(order - 1, u) @ (order * np.diff(controls, axis=0))
     norm = np.linalg.norm(tangent, axis=1, keepdims=True)
     direction = np.divide(tangent, norm, out=np.zeros_like(tangent), where=norm > 1e-12)
     velocities = direction * (length * s_dot)[:, None]
-    key_rotations = quat_to_scipy(np.stack([q0, q1]))
-    rotations: Rotation = Slerp([0.0, 1.0], key_rotations)(s)
-    quats = quat_from_scipy(rotations).reshape(-1, 4)
+    if fast_rotations:
+        quats, rotvec = unit_quat_slerp(q0, q1, s)  # rotvec: world axis * angle
+    else:
+        key_rotations = quat_to_scipy(np.stack([q0, q1]))
+        rotations: Rotation = Slerp([0.0, 1.0], key_rotations)(s)
+        quats = quat_from_scipy(rotations).reshape(-1, 4)
+        rotvec = (key_rotations[1] * key_rotations[0].inv()).as_rotvec()  # world axis * angle
     # Exact keys at the ends (slerp reproduces them to rounding only).
     quats[s == 0.0] = q0
     quats[s == 1.0] = q1
-    rotvec = (key_rotations[1] * key_rotations[0].inv()).as_rotvec()  # world axis * angle
     omegas = s_dot[:, None] * rotvec[None, :]
     return positions, quats, velocities, omegas
+
+
+def _cross_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``np.cross(a, b)`` of ``(N, 3)`` arrays, the same products and differences without
+    np.cross's axis handling (40 us -> 12 us on a trajectory)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def _straight(
@@ -99,14 +134,18 @@ def _straight(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Minimum-jerk straight segment from ``p0`` by ``delta`` (m): positions and velocities."""
     tau = t / duration
-    s = phase("minimum_jerk", tau)
-    s_dot = phase_rate("minimum_jerk", tau) / duration
+    s, rate = _phase_and_rate("minimum_jerk", tau)
+    s_dot = rate / duration
     return p0 + s[:, None] * delta, s_dot[:, None] * delta
 
 
-def _retreat_direction(start: NDArray[np.float64], goal: Pose) -> NDArray[np.float64]:
-    """Horizontal unit vector from the goal back towards the start (world)."""
-    candidates = [start - goal.pos, -goal.rotation[:, 2], goal.rotation[:, 0]]
+def _retreat_direction(
+    start: NDArray[np.float64], goal: Pose, rotation: NDArray[np.float64] | None = None
+) -> NDArray[np.float64]:
+    """Horizontal unit vector from the goal back towards the start (world); ``rotation`` is
+    the goal's rotation matrix when the caller has it."""
+    r = goal.rotation if rotation is None else rotation
+    candidates = [start - goal.pos, -r[:, 2], r[:, 0]]
     for v in candidates:
         h = np.array([v[0], v[1], 0.0])
         n = float(np.linalg.norm(h))
@@ -168,8 +207,20 @@ def _try_plan(
     tool_frame: Pose,
     duration: float | None,
     table_height: float,
+    *,
+    fast_rotations: bool = False,
 ) -> Trajectory | str:
-    """One attempt; returns the trajectory or the reason it was rejected."""
+    """One attempt; returns the trajectory or the reason it was rejected.
+
+    ``fast_rotations``: compute the goal's rotation, the slerp and the root poses without
+    scipy's Rotation objects (:func:`~prosthesis_grasp.transforms.unit_quat_slerp` and its
+    kin: the same values to < 1e-15, not to the last bit; 0.4 ms less a call, measured on
+    this machine). Off by default, which keeps seed 004's trajectories bit for bit:
+    :class:`~prosthesis_grasp.envs.approach.Seed004Approach` keeps the clearest of up to 50
+    paths, and for a low object (bowl_00) their clearances tie to 1e-17 m, so the last bit
+    picks the path. The v2 sampler, whose choices have no such ties (Gumbel noise, margins),
+    turns it on.
+    """
     rate = config.control_rate
     n_mid = int(rng.integers(config.n_control_range[0], config.n_control_range[1] + 1))
     # With a pre-grasp distance the Bezier (and the slerp) end that far out along the goal's
@@ -177,23 +228,22 @@ def _try_plan(
     insert = 0.0
     if config.pregrasp_distance is not None:
         insert = float(rng.uniform(*config.pregrasp_distance))
-    axis = goal.rotation[:, 2]
+    # The goal's rotation once (Pose.rotation converts through scipy on every access).
+    goal_rotation = unit_quat_to_matrix(goal.quat) if fast_rotations else goal.rotation
+    axis = goal_rotation[:, 2]
     bezier_end = goal.pos - insert * axis
-    controls = random_control_points(
-        start.pos,
-        bezier_end,
-        n_mid,
-        config.control_spread,
-        rng,
-        approach_axis=goal.rotation[:, 2],
-        approach_length=config.approach_length,
+    # The start and goal are checked Poses and the configuration a checked TrajectoryConfig:
+    # the curve's helpers run without their checks (the same operations, so the same numbers).
+    controls = _random_control_points(
+        start.pos, bezier_end, n_mid, config.control_spread, rng, axis, config.approach_length
     )
-    _, s_table = arc_length_table(controls, _ARC_SAMPLES)
-    length = float(s_table[-1])
+    arc_table = _arc_length_table(controls, _ARC_SAMPLES)
+    length = float(arc_table[1][-1])
     if length < 1e-6:
         raise ConfigError(f"start and goal positions must differ; got a path of {length!r} m")
     floor = table_height + min(config.path_clearance, float(bezier_end[2]) - table_height)
-    if np.min(bezier(controls, np.linspace(0.0, 1.0, 129))[:, 2]) < floor - 1e-9:
+    # The curve on a fixed grid: the grid's basis is cached (the same numbers as bezier()).
+    if np.min((_grid_basis(controls.shape[0] - 1, 129) @ controls)[:, 2]) < floor - 1e-9:
         return f"the path dips below the table clearance {floor:g} m"
     factor = PEAK_SPEED_FACTOR[config.profile]
     if duration is None:
@@ -228,7 +278,14 @@ def _try_plan(
     omegas = np.zeros((n_total, 3))
     a = index <= t_pregrasp_steps
     positions[a], quats[a], velocities[a], omegas[a] = _approach(
-        controls, start.quat, goal.quat, config.profile, approach_time, times[a]
+        controls,
+        arc_table,
+        start.quat,
+        goal.quat,
+        config.profile,
+        approach_time,
+        times[a],
+        fast_rotations,
     )
     rest = ~a
     quats[rest] = goal.quat
@@ -246,16 +303,17 @@ def _try_plan(
         )
     if retreat_steps:
         m = index > t_lift_end
-        delta = config.retreat_distance * _retreat_direction(start.pos, goal)
+        delta = config.retreat_distance * _retreat_direction(start.pos, goal, goal_rotation)
         positions[m], velocities[m] = _straight(
             goal.pos + lift, delta, retreat_steps / rate, times[m] - t_lift_end / rate
         )
     elif lift_steps:
         positions[index > t_lift_end] = goal.pos + lift
 
-    root_p, root_q = root_from_tool(positions, quats, tool_frame)
+    to_root = _root_from_tool if fast_rotations else root_from_tool
+    root_p, root_q = to_root(positions, quats, tool_frame)
     # Velocity of the root origin: v_root = v_tool + omega x (p_root - p_tool).
-    root_v = velocities + np.cross(omegas, root_p - positions)
+    root_v = velocities + _cross_rows(omegas, root_p - positions)
     events = {
         **({"pregrasp": t_pregrasp_steps / rate} if insert_steps else {}),
         "goal": t_goal_steps / rate,
@@ -274,7 +332,8 @@ def _try_plan(
         "start_tool_pose": start.pos.tolist() + start.quat.tolist(),
         "goal_tool_pose": goal.pos.tolist() + goal.quat.tolist(),
     }
-    return Trajectory(
+    # The arrays were built here: taken over without Trajectory's copies and checks.
+    return Trajectory._from_sampler(
         times=times,
         positions=root_p,
         quaternions=root_q,
@@ -430,14 +489,15 @@ def sample_trajectory(
                 )
         else:
             meta["fov_checked"] = False
-        return Trajectory(
+        # result's arrays, already checked and read-only (shared, not copied).
+        return Trajectory._from_sampler(
             times=result.times,
             positions=result.positions,
             quaternions=result.quaternions,
             velocities=result.velocities,
             angular_velocities=result.angular_velocities,
             tool_frame=frame,
-            events=result.events,
+            events=dict(result.events),
             metadata=meta,
         )
     raise InfeasibleTrajectoryError(

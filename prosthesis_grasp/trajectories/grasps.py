@@ -27,9 +27,10 @@ trimesh: the caller supplies the hand as points (:class:`HandGeometry`).
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 import logging
 import math
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -45,12 +46,18 @@ from prosthesis_grasp.trajectories.config import TrajectoryConfig
 from prosthesis_grasp.trajectories.generate import _try_plan, as_generator
 from prosthesis_grasp.trajectories.poses import (
     InfeasibleTrajectoryError,
+    _look_at_one,
     first_hit,
-    look_at_rotation,
     sample_start_positions,
 )
 from prosthesis_grasp.trajectories.trajectory import Trajectory
-from prosthesis_grasp.transforms import Pose, matrix_to_quat, quat_to_matrix
+from prosthesis_grasp.transforms import (
+    Pose,
+    matrix_to_quat,
+    quat_to_matrix,
+    unit_matrix_to_quat,
+    unit_quat_to_matrix,
+)
 
 #: Surface points per object for the width measure: about one per 0.3 cm^2 of a 10 cm can.
 _SURFACE_SAMPLES = 2000
@@ -106,6 +113,7 @@ __all__ = [
     "GraspSet",
     "GraspTrajectory",
     "HandGeometry",
+    "HandPoints",
     "ObjectGeometry",
     "grasp_rotation",
     "path_clearance",
@@ -715,20 +723,99 @@ def path_clearance(
     Returns:
         ``(object clearance, lowest point z)`` in m.
     """
-    times = np.asarray(trajectory.times)
+    points = as_array("hand points", hand_points, (None, 3))
+    hand = HandPoints.of(points, max(len(points), 1))
+    # Any trajectory's quaternions may be 1e-9 off unit (Trajectory's tolerance): normalised.
+    rotations = quat_to_matrix(trajectory.quaternions)
+    return _path_clearance(trajectory, hand, obj, _BoundingSphere.of(obj), until, cap, rotations)
+
+
+@dataclass(frozen=True, eq=False)
+class HandPoints:
+    """The open hand's points (hand-root frame, m) prepared for the path checks of
+    :func:`sample_grasp_trajectory`: the even subsample of at most ``limit`` of them and its
+    bounding sphere. Made once per hand (``HandPoints.of(points, GraspConfig().path_points)``)
+    instead of on every sampled reach: 45 us a reach (measured, the Mia's 3000 points).
+
+    Attributes:
+        points: the subsample, ``(n, 3)``.
+        centre: its bounding sphere's centre (the points' mean).
+        radius: its bounding sphere's radius (m).
+        source: every point, ``(N, 3)`` (to subsample again for another ``limit``).
+        limit: the most points kept.
+    """
+
+    points: NDArray[np.float64]
+    centre: NDArray[np.float64]
+    radius: float
+    source: NDArray[np.float64]
+    limit: int
+
+    @classmethod
+    def of(cls, points: ArrayLike, limit: int) -> HandPoints:
+        """Subsample ``points`` (``(N, 3)``) to at most ``limit`` and bound them.
+
+        Raises:
+            ConfigError: not an ``(N, 3)`` array of finite values, or ``limit < 1``.
+        """
+        source = as_array("hand points", points, (None, 3))
+        check_range("hand point limit", limit, 1, 10_000_000)
+        source.flags.writeable = False
+        subsample = _even_subsample(source, int(limit))
+        centre = subsample.mean(axis=0)
+        radius = float(np.linalg.norm(subsample - centre, axis=1).max())
+        return cls(subsample, centre, radius, source, int(limit))
+
+
+@dataclass(frozen=True, eq=False)
+class _BoundingSphere:
+    """The sphere around an object's bounding box: its centre and half its diagonal (m)."""
+
+    middle: NDArray[np.float64]
+    half: float
+
+    @classmethod
+    def of(cls, obj: ObjectGeometry) -> _BoundingSphere:
+        """The object's sphere, computed once per object (trimesh checks its cache of the
+        hull's bounds on every access: 25 us a reach with the sphere's arithmetic)."""
+        cached = _SPHERES.get(obj)
+        if cached is None:
+            box = obj.bounds
+            cached = cls(box.mean(axis=0), 0.5 * float(np.linalg.norm(box[1] - box[0])))
+            _SPHERES[obj] = cached
+        return cached
+
+
+#: Bounding spheres per object geometry (frozen, compared by identity), dropped with it.
+_SPHERES: weakref.WeakKeyDictionary[ObjectGeometry, _BoundingSphere] = weakref.WeakKeyDictionary()
+
+
+def _path_clearance(
+    trajectory: Trajectory,
+    hand: HandPoints,
+    obj: ObjectGeometry,
+    sphere: _BoundingSphere,
+    until: float,
+    cap: float,
+    rotations: NDArray[np.float64] | None = None,
+) -> tuple[float, float]:
+    """:func:`path_clearance` with the hand's and the object's bounding spheres precomputed
+    (once per sampled reach instead of once per path) and, unless ``rotations`` (one per
+    sample) are given, the rotations converted without scipy (:func:`~prosthesis_grasp.
+    transforms.unit_quat_to_matrix`, for the sampler's own quaternions, unit to rounding)."""
+    times = trajectory.times
     keep = times <= until + 1e-9
-    rotations = quat_to_matrix(np.asarray(trajectory.quaternions)[keep])
-    positions = np.asarray(trajectory.positions)[keep]
-    world = rotations @ hand_points.T + positions[:, :, None]  # (n, 3, points)
+    if rotations is None:
+        rotations = unit_quat_to_matrix(trajectory.quaternions[keep])
+    else:
+        rotations = rotations[keep]
+    positions = trajectory.positions[keep]
+    world = rotations @ hand.points.T + positions[:, :, None]  # (n, 3, points)
     lowest = float(world[:, 2, :].min())
     # Only poses whose hand's bounding sphere comes within ``cap`` of the object's can come
     # closer than ``cap``: most of a reach is far from the object.
-    centre = hand_points.mean(axis=0)
-    radius = float(np.linalg.norm(hand_points - centre, axis=1).max())
-    box = obj.bounds
-    middle, half = box.mean(axis=0), 0.5 * float(np.linalg.norm(box[1] - box[0]))
-    distance = np.linalg.norm(rotations @ centre + positions - middle, axis=1)
-    near = distance <= radius + half + cap
+    distance = np.linalg.norm(rotations @ hand.centre + positions - sphere.middle, axis=1)
+    near = distance <= hand.radius + sphere.half + cap
     if not np.any(near):
         return float(cap), lowest
     points = world[near].transpose(0, 2, 1)
@@ -758,7 +845,7 @@ class GraspTrajectory:
 def sample_grasp_trajectory(
     candidates: GraspSet | Sequence[GraspCandidate],
     obj: ObjectGeometry,
-    hand_root_points: NDArray[np.float64],
+    hand_root_points: HandPoints | NDArray[np.float64],
     config: TrajectoryConfig,
     rng: np.random.Generator | int,
     *,
@@ -767,16 +854,16 @@ def sample_grasp_trajectory(
     table_height: float = 0.0,
 ) -> GraspTrajectory:
     """Sample a user's reach to one of ``candidates`` (object frame; a :class:`GraspSet` saves
-    gathering their arrays on every call).
+    gathering their arrays on every call, a :class:`HandPoints` subsampling the hand's).
 
     The start is drawn on the dome around the bounding box's centre (seed 004 5.1.3) and
     oriented by Eq. 5.2; the candidate is the one with the highest ``score - bearing_cost *
     angle + temperature * Gumbel`` (the angle between the start's bearing and the candidate's
     approach, both seen from the object); the path is :func:`~prosthesis_grasp.trajectories.
     plan_trajectory`'s with ``config.pregrasp_distance`` (which must be set). Paths whose open
-    hand (``hand_root_points``, hand-root frame) comes closer to the object than
-    ``grasp.path_margin`` before the pre-grasp pose, or nearer the table than
-    ``grasp.min_table_clearance``, are resampled with a new start.
+    hand (``hand_root_points``, hand-root frame; an even subsample of ``grasp.path_points``
+    of them) comes closer to the object than ``grasp.path_margin`` before the pre-grasp pose,
+    or nearer the table than ``grasp.min_table_clearance``, are resampled with a new start.
 
     Raises:
         ConfigError: no candidates, or ``config.pregrasp_distance`` is None.
@@ -790,23 +877,32 @@ def sample_grasp_trajectory(
         )
     gen = as_generator(rng)
     frame = Pose() if tool_frame is None else tool_frame
-    points = _even_subsample(hand_root_points, cfg.path_points)
-    centre = obj.bounds.mean(axis=0)
+    hand = hand_root_points
+    if not isinstance(hand, HandPoints):
+        hand = HandPoints.of(hand, cfg.path_points)
+    elif hand.limit != cfg.path_points:
+        hand = HandPoints.of(hand.source, cfg.path_points)
+    sphere = _BoundingSphere.of(obj)
+    centre = sphere.middle
     reason = ""
     for attempt in range(cfg.max_resamples):
         p0 = sample_start_positions(centre, config, gen, table_height=table_height, n=1)[0]
-        start = Pose(p0, matrix_to_quat(look_at_rotation(p0, centre)))
+        # Eq. 5.2's start orientation in plain floats (95 us -> 6 us, _look_at_one) and its
+        # quaternion without scipy (45 us -> 3 us); Pose still checks the result.
+        start = Pose(p0, unit_matrix_to_quat(_look_at_one(p0, centre)))
         bearing = (p0 - centre) / np.linalg.norm(p0 - centre)
         angles = np.arccos(np.clip(grasps.bearings @ bearing, -1.0, 1.0))
         noise = gen.gumbel(size=len(grasps.scores)) * cfg.choice_temperature
         utility = grasps.scores - cfg.bearing_cost * angles + noise
         choice = grasps.candidates[int(np.argmax(utility))]
-        result = _try_plan(start, choice.pose, config, gen, frame, None, table_height)
+        result = _try_plan(
+            start, choice.pose, config, gen, frame, None, table_height, fast_rotations=True
+        )
         if isinstance(result, str):
             reason = result
             continue
         pre = float(result.events.get("pregrasp", result.events["goal"]))
-        before, lowest_before = path_clearance(result, points, obj, until=pre, cap=cfg.path_margin)
+        before, lowest_before = _path_clearance(result, hand, obj, sphere, pre, cfg.path_margin)
         if before < cfg.path_margin:
             reason = f"the open hand came {before * 1e3:.1f} mm from the object before pre-grasp"
             continue
@@ -819,7 +915,7 @@ def sample_grasp_trajectory(
         lowest = min(lowest_before, table_height + choice.features["table_clearance"])
         metadata = dict(result.metadata)
         metadata.update(grasp=choice.describe(), table_height=table_height, attempts=attempt + 1)
-        trajectory = dataclasses.replace(result, metadata=metadata)
+        trajectory = _with_metadata(result, metadata)
         return GraspTrajectory(
             trajectory=trajectory,
             candidate=choice,
@@ -830,3 +926,11 @@ def sample_grasp_trajectory(
     raise InfeasibleTrajectoryError(
         f"no grasp approach passed within {cfg.max_resamples} paths; last: {reason}"
     )
+
+
+def _with_metadata(trajectory: Trajectory, metadata: dict[str, Any]) -> Trajectory:
+    """``dataclasses.replace(trajectory, metadata=metadata)`` without checking the arrays
+    again (they are the checked, read-only arrays of ``trajectory``; the checks cost 0.13 ms)."""
+    out = copy.copy(trajectory)
+    object.__setattr__(out, "metadata", dict(metadata))
+    return out

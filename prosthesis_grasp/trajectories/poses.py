@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -119,6 +120,27 @@ def look_at_rotation(position: ArrayLike, target: ArrayLike) -> NDArray[np.float
     y = _unit(y)
     x = _unit(np.cross(y, z))
     return np.stack([x, y, z], axis=-1)
+
+
+def _look_at_one(position: NDArray[np.float64], target: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`look_at_rotation` of one checked start and target ``(3,)``, ``(3, 3)``, in plain
+    floats (the same formulas to rounding, < 1e-15): numpy's cross and norm cost 10 us a call
+    on 3-vectors, and the function makes 3 and 3 (measured 95 us a call against 6 us)."""
+    dx, dy, dz = (float(v) for v in np.subtract(target, position))
+    n = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if n < 1e-9:
+        raise ConfigError("start position must differ from the target; got a zero-length line")
+    zx, zy, zz = dx / n, dy / n, dz / n
+    # y = V_AUX x z = (-z_y, z_x, 0); V_AUX_DEGENERATE x z = (0, -z_z, z_y) when parallel.
+    yx, yy, yz = -zy, zx, 0.0
+    if math.sqrt(yx * yx + yy * yy) < _PARALLEL_TOL:
+        yx, yy, yz = 0.0, -zz, zy
+    m = math.sqrt(yx * yx + yy * yy + yz * yz)
+    yx, yy, yz = yx / m, yy / m, yz / m
+    xx, xy, xz = yy * zz - yz * zy, yz * zx - yx * zz, yx * zy - yy * zx
+    m = math.sqrt(xx * xx + xy * xy + xz * xz)
+    xx, xy, xz = xx / m, xy / m, xz / m
+    return np.array([[xx, yx, zx], [xy, yy, zy], [xz, yz, zz]])
 
 
 def project_onto_plane(v: ArrayLike, n: ArrayLike) -> NDArray[np.float64]:

@@ -83,6 +83,19 @@ def phase_rate(profile: str, tau: ArrayLike) -> NDArray[np.float64]:
     return np.where(inside, rate, 0.0)
 
 
+def _phase_and_rate(
+    profile: str, tau: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`phase` and :func:`phase_rate` of a checked profile and float times, with the
+    same operations and without the checks (the trajectory sampler's inner calls: 4 checks of
+    20 us a trajectory)."""
+    x = np.clip(tau, 0.0, 1.0)
+    inside = (tau >= 0.0) & (tau <= 1.0)
+    if profile == "constant":
+        return x, np.where(inside, np.ones_like(x), 0.0)
+    return _minimum_jerk(x), np.where(inside, 30.0 * x**2 * (1.0 - x) ** 2, 0.0)
+
+
 def peak_speed(profile: str, length: float, duration: float) -> float:
     """Return the peak speed (m/s) of a path of ``length`` (m) covered in ``duration`` (s)."""
     check_choice("profile", profile, PROFILES)

@@ -14,7 +14,14 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from prosthesis_grasp._checks import as_array
 from prosthesis_grasp.errors import ConfigError
-from prosthesis_grasp.transforms import Pose, quat_from_scipy, quat_multiply, quat_to_scipy
+from prosthesis_grasp.transforms import (
+    Pose,
+    quat_from_scipy,
+    quat_multiply,
+    quat_to_scipy,
+    unit_quat_multiply,
+    unit_quat_to_matrix,
+)
 
 __all__ = [
     "UNIT_QUAT_TOL",
@@ -75,6 +82,20 @@ def root_from_tool(
     q = quat_multiply(as_array("tool quaternions", tool_quaternions, (None, 4)), inverse.quat)
     r = quat_to_scipy(as_array("tool quaternions", tool_quaternions, (None, 4))).as_matrix()
     p = as_array("tool positions", tool_positions, (None, 3)) + r @ inverse.pos
+    return p, q
+
+
+def _root_from_tool(
+    tool_positions: NDArray[np.float64], tool_quaternions: NDArray[np.float64], tool_frame: Pose
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`root_from_tool` of checked arrays (unit quaternions), without the checks and
+    scipy's Rotation (the same operations to rounding, < 1e-15; 0.19 ms a 50-sample
+    trajectory with them, 0.03 ms without)."""
+    inverse_rotation = unit_quat_to_matrix(tool_frame.quat).T
+    inverse_pos = -inverse_rotation @ tool_frame.pos
+    inverse_quat = tool_frame.quat * np.array([1.0, -1.0, -1.0, -1.0])
+    q = unit_quat_multiply(tool_quaternions, inverse_quat)
+    p = tool_positions + unit_quat_to_matrix(tool_quaternions) @ inverse_pos
     return p, q
 
 
@@ -171,6 +192,39 @@ class Trajectory:
         set_(self, "angular_velocities", _frozen(omegas))
         set_(self, "events", events)
         set_(self, "metadata", dict(self.metadata))
+
+    @classmethod
+    def _from_sampler(
+        cls,
+        times: NDArray[np.float64],
+        positions: NDArray[np.float64],
+        quaternions: NDArray[np.float64],
+        velocities: NDArray[np.float64],
+        angular_velocities: NDArray[np.float64],
+        tool_frame: Pose,
+        events: dict[str, float],
+        metadata: dict[str, Any],
+    ) -> Trajectory:
+        """A trajectory of arrays the sampler has just built, taken over (made read-only, not
+        copied) and checked only where the construction does not guarantee the checks: the
+        workspace (a goal can lie anywhere). The shapes (``(N,)``, ``(N, 3)``, ``(N, 4)``),
+        float dtype, finite values, increasing times (``k / rate``) and unit quaternions
+        (normalised products) hold by construction. Measured: 25 us against 110 us for the
+        checks and copies of :meth:`__post_init__` on a 60-sample trajectory."""
+        check_workspace("trajectory positions", positions)
+        out = object.__new__(cls)
+        set_ = object.__setattr__
+        set_(out, "times", _frozen(times))
+        set_(out, "positions", _frozen(positions))
+        set_(out, "quaternions", _frozen(quaternions))
+        set_(out, "velocities", _frozen(velocities))
+        set_(out, "angular_velocities", _frozen(angular_velocities))
+        set_(out, "tool_frame", tool_frame)
+        event_times = {str(k): float(v) for k, v in events.items()}
+        event_times.setdefault("end", float(times[-1]))
+        set_(out, "events", event_times)
+        set_(out, "metadata", dict(metadata))
+        return out
 
     def __len__(self) -> int:
         return int(self.times.shape[0])

@@ -61,6 +61,7 @@ from prosthesis_grasp.transforms import (
     quat_from_scipy,
     quat_multiply,
     quat_to_matrix,
+    unit_quat_multiply,
 )
 
 __all__ = ["DEFAULT_TRAJECTORY", "RESET_OPTIONS", "DomainRandomization", "MiaGraspEnv"]
@@ -391,6 +392,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
             -1.0, 1.0, (n_motors + (3 if wrist_correction else 0),), dtype=np.float32
         )
         self._scenes: dict[tuple[str, float], _ObjectScene] = {}
+        # Per compiled model (by id, with the model to tell a reused id): the motors' joints'
+        # qpos addresses (_hand_joint_adrs).
+        self._joint_adrs: dict[int, tuple[mujoco.MjModel, tuple[int, ...]]] = {}
         self._meshes: dict[tuple[str, float], trimesh.Trimesh] = {}
         self._scene: CompiledScene | None = None
         self._pipeline: PerceptionPipeline | None = None
@@ -539,7 +543,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
             check_choice("reset option", key, RESET_OPTIONS)
         rand = self.randomization
         name = options.get("object") or self.object_names[int(rng.integers(len(self.object_names)))]
-        self.catalog.get(name)  # an unknown name raises, listing the catalog's
+        if name not in self.catalog.specs:
+            # An unknown name raises, listing the catalog's (the check sorts the catalog's
+            # names: 40 us a reset on a known name, hence the membership test first).
+            self.catalog.get(name)
         # Drawn even when the options give a scale, so the episode's later draws are the same
         # either way.
         drawn_scale = float(rand.scales[int(rng.integers(len(rand.scales)))])
@@ -607,7 +614,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.object_pose = object_pose  # the trajectory's frame in the world
         traj = self.trajectory
         self._traj_pos = object_pose.apply(np.asarray(traj.positions))
-        self._traj_quat = quat_multiply(
+        # unit_quat_multiply: quat_multiply's operations without its checks (both factors are
+        # checked unit quaternions), bit for bit the same product; 30 us less a reset.
+        self._traj_quat = unit_quat_multiply(
             np.broadcast_to(object_pose.quat, np.shape(traj.quaternions)), traj.quaternions
         )
         t_goal = float(traj.events["goal"])
@@ -626,8 +635,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.motors.reset("open")
         data.ctrl[:] = self.motors.servo_targets()
         mujoco.mj_forward(model, data)
-        for j, v in self.motors.joint_targets().items():
-            data.qpos[model.joint(scene.prefix + j).qposadr[0]] = v
+        targets = self.motors.joint_targets().values()
+        for adr, v in zip(self._hand_joint_adrs(scene), targets, strict=True):
+            data.qpos[adr] = v
         mujoco.mj_forward(model, data)
         pipeline.reset(rng)
         # The EMG trigger: the user initiates when the approach starts.
@@ -644,6 +654,20 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self.render()
         self._episode_ready = True
         return obs, info
+
+    def _hand_joint_adrs(self, scene: CompiledScene) -> tuple[int, ...]:
+        """The qpos addresses of the motors' joints (in ``joint_targets()`` order) in
+        ``scene``, looked up once per scene (a name lookup is 6 us; 6 joints a reset)."""
+        key = id(scene.model)
+        cached = self._joint_adrs.get(key)
+        if cached is None or cached[0] is not scene.model:
+            model = scene.model
+            adrs = tuple(
+                int(model.joint(scene.prefix + j).qposadr[0]) for j in self.motors.joint_targets()
+            )
+            cached = (model, adrs)
+            self._joint_adrs[key] = cached
+        return cached[1]
 
     # ------------------------------------------------------------------------------ step
     def step(self, action: NDArray) -> tuple[dict[str, NDArray], float, bool, bool, dict[str, Any]]:

@@ -61,9 +61,9 @@ def _assert_close(trajectory, reference: dict[str, np.ndarray], prefix: str) -> 
 
 @pytest.mark.parametrize("seed", golden.V2_SEEDS)
 def test_v2_reach_is_the_earlier_codes_reach(seed: int, reference) -> None:
-    obj, points, grasps, config, frame = golden.inputs()
+    obj, points, grasps, config, frame, grasp = golden.inputs()
     result = sample_grasp_trajectory(
-        grasps, obj, points, config, seed, tool_frame=frame, table_height=-0.0005
+        grasps, obj, points, config, seed, grasp=grasp, tool_frame=frame, table_height=-0.0005
     )
     _assert_close(result.trajectory, reference, f"v2_{seed}")
     choice, resamples, object_clearance, table_clearance = reference[f"v2_{seed}_facts"]
@@ -74,7 +74,7 @@ def test_v2_reach_is_the_earlier_codes_reach(seed: int, reference) -> None:
     # A prepared HandPoints gives the same reach as the raw points, bit for bit.
     prepared = HandPoints.of(points, 160)
     again = sample_grasp_trajectory(
-        grasps, obj, prepared, config, seed, tool_frame=frame, table_height=-0.0005
+        grasps, obj, prepared, config, seed, grasp=grasp, tool_frame=frame, table_height=-0.0005
     )
     assert again.trajectory.equals(result.trajectory)
 
@@ -87,7 +87,7 @@ def test_the_golden_file_exercises_the_resampling() -> None:
 
 @pytest.mark.parametrize("seed", golden.PLAN_SEEDS)
 def test_planned_trajectory_is_the_earlier_codes(seed: int, reference) -> None:
-    _, _, _, config, frame = golden.inputs()
+    _, _, _, config, frame, _ = golden.inputs()
     start = Pose((0.3, -0.1, 0.35), matrix_to_quat(golden.grasp_rotation(-0.3, 0.9, 0.4)))
     goal = Pose((0.02, 0.0, 0.06), matrix_to_quat(golden.grasp_rotation(1.1, 0.2, -1.3)))
     cfg = config if seed % 2 else dataclasses.replace(config, pregrasp_distance=None)
@@ -98,7 +98,7 @@ def test_planned_trajectory_is_the_earlier_codes(seed: int, reference) -> None:
 def test_fast_rotations_plan_the_same_trajectory_to_rounding() -> None:
     """_try_plan's scipy-free rotations (the v2 sampler's) against its scipy path (seed 004's),
     over random starts, goals and tool frames: the same draws, the same rejections."""
-    _, _, _, config, _ = golden.inputs()
+    _, _, _, config, _, _ = golden.inputs()
     rng = np.random.default_rng(20261218)
     planned = 0
     for _ in range(150):

@@ -18,6 +18,7 @@ import trimesh
 from prosthesis_grasp.trajectories import TrajectoryConfig, plan_trajectory
 from prosthesis_grasp.trajectories.grasps import (
     GraspCandidate,
+    GraspConfig,
     GraspSet,
     ObjectGeometry,
     grasp_rotation,
@@ -32,15 +33,17 @@ ARRAYS = ("times", "positions", "quaternions", "velocities", "angular_velocities
 
 def inputs():
     """A box, hand points, hand-made candidates (not synthesised: the sampler alone), the v2
-    configuration at 20 Hz and a tool frame."""
+    configuration at 20 Hz, a tool frame and the sampler's settings (a 2 cm path margin)."""
     size = (0.06, 0.06, 0.12)
     mesh = trimesh.creation.box(extents=size)
     mesh.apply_translation([0.0, 0.0, size[2] / 2])
     obj = ObjectGeometry.from_pieces(
         mesh, [np.asarray(mesh.vertices)], [], friction=0.4, com=(0.0, 0.0, size[2] / 2)
     )
+    # Hand-root points behind the tool frame and some 4-9 cm ahead of the root (the digits):
+    # with a 2 cm path margin some paths pass too near the box and are resampled.
     grid = np.linspace(-0.03, 0.03, 7)
-    points = np.array([(x, y, z) for x in grid for y in grid for z in (-0.1, -0.05)])
+    points = np.array([(x, y, z) for x in grid for y in grid for z in (-0.1, -0.05, 0.04, 0.09)])
     candidates = []
     for k, (azimuth, elevation, roll) in enumerate(
         [(a * math.pi / 3, e, r) for a in range(6) for e in (0.0, 0.8) for r in (0.0, math.pi)]
@@ -63,15 +66,15 @@ def inputs():
         pregrasp_distance=(0.06, 0.08), max_start_polar=1.2, lift_height=0.15, control_rate=20.0
     )
     tool_frame = Pose((0.0, 0.01, 0.09), matrix_to_quat(grasp_rotation(0.2, 0.3, 0.1)))
-    return obj, points, GraspSet.of(candidates), config, tool_frame
+    return obj, points, GraspSet.of(candidates), config, tool_frame, GraspConfig(path_margin=0.02)
 
 
 def main(path: str) -> None:
-    obj, points, grasps, config, frame = inputs()
+    obj, points, grasps, config, frame, grasp = inputs()
     out: dict[str, np.ndarray] = {}
     for seed in V2_SEEDS:
         r = sample_grasp_trajectory(
-            grasps, obj, points, config, seed, tool_frame=frame, table_height=-0.0005
+            grasps, obj, points, config, seed, grasp=grasp, tool_frame=frame, table_height=-0.0005
         )
         for name in ARRAYS:
             out[f"v2_{seed}_{name}"] = np.asarray(getattr(r.trajectory, name))

@@ -117,10 +117,11 @@ def quat_conjugate(quat: ArrayLike) -> NDArray[np.float64]:
 # matrices. They skip the input checks and scipy's Rotation objects, whose construction
 # dominates on the short arrays of one trajectory, and work on one quaternion in plain floats
 # (numpy's per-call overhead, about 1 us an operation, is most of the cost on 4 numbers).
-# Measured (this machine, quiet): quat_to_matrix of a 60-sample trajectory 38 us,
-# unit_quat_to_matrix 12 us; of one quaternion 30 us against 2 us; matrix_to_quat of one
-# matrix 45 us, unit_matrix_to_quat 4 us. Keep the checked functions at public boundaries and
-# use these inside, after the check.
+# Measured on this machine (min of repeats): on a 60-sample trajectory quat_to_matrix 30 us,
+# unit_quat_to_matrix 14 us, quat_multiply 32 us, unit_quat_multiply 16 us; of one quaternion
+# quat_to_matrix 25 us, unit_quat_to_matrix 1 us; matrix_to_quat of one matrix 94 us,
+# unit_matrix_to_quat 1 us; scipy's Slerp at 40 fractions 270 us, unit_quat_slerp 24 us. Keep
+# the checked functions at public boundaries and use these inside, after the check.
 
 
 def _canonical(q: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -545,7 +545,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         name = options.get("object") or self.object_names[int(rng.integers(len(self.object_names)))]
         if name not in self.catalog.specs:
             # An unknown name raises, listing the catalog's (the check sorts the catalog's
-            # names: 40 us a reset on a known name, hence the membership test first).
+            # names on every call, 4 us on the shipped catalog: the membership test first).
             self.catalog.get(name)
         # Drawn even when the options give a scale, so the episode's later draws are the same
         # either way.
@@ -615,7 +615,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         traj = self.trajectory
         self._traj_pos = object_pose.apply(np.asarray(traj.positions))
         # unit_quat_multiply: quat_multiply's operations without its checks (both factors are
-        # checked unit quaternions), bit for bit the same product; 30 us less a reset.
+        # checked unit quaternions), bit for bit the same product; 32 us -> 16 us a reset.
         self._traj_quat = unit_quat_multiply(
             np.broadcast_to(object_pose.quat, np.shape(traj.quaternions)), traj.quaternions
         )
@@ -657,7 +657,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
     def _hand_joint_adrs(self, scene: CompiledScene) -> tuple[int, ...]:
         """The qpos addresses of the motors' joints (in ``joint_targets()`` order) in
-        ``scene``, looked up once per scene (a name lookup is 6 us; 6 joints a reset)."""
+        ``scene``, looked up once per scene (7 us a reset for the 6 name lookups)."""
         key = id(scene.model)
         cached = self._joint_adrs.get(key)
         if cached is None or cached[0] is not scene.model:

@@ -44,7 +44,7 @@ def bernstein_basis(order: int, u: ArrayLike) -> NDArray[np.float64]:
 @functools.cache
 def _exponents(order: int) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """``i``, ``order - i`` and ``C(order, i)`` as float arrays, once per order (scipy's comb is
-    a ufunc call with argument handling: 16 us a call)."""
+    a ufunc call with argument handling: 3 us a call)."""
     i = np.arange(order + 1, dtype=np.float64)
     for array in (i, order - i, coefficients := comb(order, i, exact=False)):
         array.flags.writeable = False
@@ -63,7 +63,7 @@ def _grid_basis(order: int, n_samples: int) -> NDArray[np.float64]:
     """The Bernstein basis at ``np.linspace(0, 1, n_samples)``, ``(n_samples, order + 1)``,
     computed once per (order, samples) and read-only. A trajectory evaluates its curve on the
     same grids every time (the arc-length table, the table check): 513 powers per control
-    point, 60-90 us a call, now a cached matrix (the same numbers, so the same curve)."""
+    point, 78 us a call, now a cached matrix (the same numbers, so the same curve)."""
     basis = _basis(order, np.linspace(0.0, 1.0, n_samples))
     basis.flags.writeable = False
     return basis
@@ -176,7 +176,7 @@ def _random_control_points(
     approach_length: float,
 ) -> NDArray[np.float64]:
     """:func:`random_control_points` of checked arguments (the same operations and draws,
-    without the checks: 50 us a call)."""
+    without the checks: 38 us -> 22 us a call)."""
     distance = float(np.linalg.norm(p1 - p0))
     fractions = np.arange(1, n_intermediate + 1) / (n_intermediate + 1)
     middle = p0 + fractions[:, None] * (p1 - p0)

@@ -121,7 +121,7 @@ def _approach(
 
 def _cross_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     """``np.cross(a, b)`` of ``(N, 3)`` arrays, the same products and differences without
-    np.cross's axis handling (40 us -> 12 us on a trajectory)."""
+    np.cross's axis handling (11 us -> 4 us on a 60-sample trajectory)."""
     out = np.empty_like(a)
     out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
     out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
@@ -214,12 +214,12 @@ def _try_plan(
 
     ``fast_rotations``: compute the goal's rotation, the slerp and the root poses without
     scipy's Rotation objects (:func:`~prosthesis_grasp.transforms.unit_quat_slerp` and its
-    kin: the same values to < 1e-15, not to the last bit; 0.4 ms less a call, measured on
-    this machine). Off by default, which keeps seed 004's trajectories bit for bit:
-    :class:`~prosthesis_grasp.envs.approach.Seed004Approach` keeps the clearest of up to 50
-    paths, and for a low object (bowl_00) their clearances tie to 1e-17 m, so the last bit
-    picks the path. The v2 sampler, whose choices have no such ties (Gumbel noise, margins),
-    turns it on.
+    kin: the same values to < 2e-15, not to the last bit; measured on this machine 1.12 ms
+    a call with scipy, 0.47 ms without). Off by default, which keeps seed 004's trajectories
+    bit for bit: :class:`~prosthesis_grasp.envs.approach.Seed004Approach` keeps the clearest
+    of up to 50 paths, and for a low object (bowl_00) their clearances tie to 1e-17 m, so the
+    last bit picks the path. The v2 sampler, whose choices have no such ties (Gumbel noise,
+    margins), turns it on.
     """
     rate = config.control_rate
     n_mid = int(rng.integers(config.n_control_range[0], config.n_control_range[1] + 1))

@@ -735,7 +735,7 @@ class HandPoints:
     """The open hand's points (hand-root frame, m) prepared for the path checks of
     :func:`sample_grasp_trajectory`: the even subsample of at most ``limit`` of them and its
     bounding sphere. Made once per hand (``HandPoints.of(points, GraspConfig().path_points)``)
-    instead of on every sampled reach: 45 us a reach (measured, the Mia's 3000 points).
+    instead of on every sampled reach: 19 us a reach (measured, 3000 points).
 
     Attributes:
         points: the subsample, ``(n, 3)``.
@@ -777,7 +777,7 @@ class _BoundingSphere:
     @classmethod
     def of(cls, obj: ObjectGeometry) -> _BoundingSphere:
         """The object's sphere, computed once per object (trimesh checks its cache of the
-        hull's bounds on every access: 25 us a reach with the sphere's arithmetic)."""
+        hull's bounds on every access: 7 us a reach with the sphere's arithmetic)."""
         cached = _SPHERES.get(obj)
         if cached is None:
             box = obj.bounds
@@ -887,8 +887,8 @@ def sample_grasp_trajectory(
     reason = ""
     for attempt in range(cfg.max_resamples):
         p0 = sample_start_positions(centre, config, gen, table_height=table_height, n=1)[0]
-        # Eq. 5.2's start orientation in plain floats (95 us -> 6 us, _look_at_one) and its
-        # quaternion without scipy (45 us -> 3 us); Pose still checks the result.
+        # Eq. 5.2's start orientation in plain floats (67 us -> 2 us, _look_at_one) and its
+        # quaternion without scipy (94 us -> 1 us); Pose still checks the result.
         start = Pose(p0, unit_matrix_to_quat(_look_at_one(p0, centre)))
         bearing = (p0 - centre) / np.linalg.norm(p0 - centre)
         angles = np.arccos(np.clip(grasps.bearings @ bearing, -1.0, 1.0))
@@ -930,7 +930,7 @@ def sample_grasp_trajectory(
 
 def _with_metadata(trajectory: Trajectory, metadata: dict[str, Any]) -> Trajectory:
     """``dataclasses.replace(trajectory, metadata=metadata)`` without checking the arrays
-    again (they are the checked, read-only arrays of ``trajectory``; the checks cost 0.13 ms)."""
+    again (they are the checked, read-only arrays of ``trajectory``: 38 us -> 1 us)."""
     out = copy.copy(trajectory)
     object.__setattr__(out, "metadata", dict(metadata))
     return out

@@ -124,8 +124,8 @@ def look_at_rotation(position: ArrayLike, target: ArrayLike) -> NDArray[np.float
 
 def _look_at_one(position: NDArray[np.float64], target: NDArray[np.float64]) -> NDArray[np.float64]:
     """:func:`look_at_rotation` of one checked start and target ``(3,)``, ``(3, 3)``, in plain
-    floats (the same formulas to rounding, < 1e-15): numpy's cross and norm cost 10 us a call
-    on 3-vectors, and the function makes 3 and 3 (measured 95 us a call against 6 us)."""
+    floats (the same formulas to rounding, < 1e-15): numpy's cross and norm cost several us a
+    call on 3-vectors, and the function makes 3 and 3 (measured 67 us a call against 2 us)."""
     dx, dy, dz = (float(v) for v in np.subtract(target, position))
     n = math.sqrt(dx * dx + dy * dy + dz * dz)
     if n < 1e-9:

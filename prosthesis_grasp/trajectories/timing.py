@@ -87,8 +87,8 @@ def _phase_and_rate(
     profile: str, tau: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """:func:`phase` and :func:`phase_rate` of a checked profile and float times, with the
-    same operations and without the checks (the trajectory sampler's inner calls: 4 checks of
-    20 us a trajectory)."""
+    same operations and without the checks (the trajectory sampler's inner calls, three
+    segments a trajectory: 15 us -> 7 us a segment)."""
     x = np.clip(tau, 0.0, 1.0)
     inside = (tau >= 0.0) & (tau <= 1.0)
     if profile == "constant":

@@ -89,8 +89,8 @@ def _root_from_tool(
     tool_positions: NDArray[np.float64], tool_quaternions: NDArray[np.float64], tool_frame: Pose
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """:func:`root_from_tool` of checked arrays (unit quaternions), without the checks and
-    scipy's Rotation (the same operations to rounding, < 1e-15; 0.19 ms a 50-sample
-    trajectory with them, 0.03 ms without)."""
+    scipy's Rotation (the same operations to rounding, < 1e-15; 225 us a 60-sample
+    trajectory with them, 39 us without)."""
     inverse_rotation = unit_quat_to_matrix(tool_frame.quat).T
     inverse_pos = -inverse_rotation @ tool_frame.pos
     inverse_quat = tool_frame.quat * np.array([1.0, -1.0, -1.0, -1.0])
@@ -209,7 +209,7 @@ class Trajectory:
         copied) and checked only where the construction does not guarantee the checks: the
         workspace (a goal can lie anywhere). The shapes (``(N,)``, ``(N, 3)``, ``(N, 4)``),
         float dtype, finite values, increasing times (``k / rate``) and unit quaternions
-        (normalised products) hold by construction. Measured: 25 us against 110 us for the
+        (normalised products) hold by construction. Measured: 9 us against 37 us for the
         checks and copies of :meth:`__post_init__` on a 60-sample trajectory."""
         check_workspace("trajectory positions", positions)
         out = object.__new__(cls)

@@ -27,6 +27,10 @@ A run directory holds::
                      training samples, their ratio, the last validation loss
     training_log.csv per epoch: the mean training loss, the validation loss, the time
     eval/seen/       the evaluation at the end of training (as a PPO run's)
+
+A run that fails or is interrupted before ``policy.pt`` is written leaves no run directory
+behind (an empty ``--out`` stays empty); an offline run has no checkpoints to resume from (a
+fit of minutes to tens of minutes is rerun, deterministically).
 """
 
 from __future__ import annotations

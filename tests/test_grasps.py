@@ -19,6 +19,8 @@ from prosthesis_grasp.trajectories import (
     plan_trajectory,
 )
 from prosthesis_grasp.trajectories.grasps import (
+    SWEEP_NEVER,
+    ClosingSweep,
     GraspConfig,
     GraspSet,
     HandGeometry,
@@ -110,10 +112,87 @@ def test_candidates_keep_the_hand_clear_and_lie_outside_the_hull() -> None:
         assert c.features["feasible"] == 1.0
         assert c.features["object_clearance"] >= 0.001
         # The goal stands surface_offset (5 mm) and its standoff before the hull along the
-        # approach axis.
-        on_hull = c.pose.pos + (0.005 + c.features["standoff"]) * c.approach
-        assert abs(obj.clearance(on_hull[None])[0]) < 1e-9
+        # approach axis (on its own line, or the central line's depth when that is nearer).
+        on_line = c.pose.pos + (0.005 + c.features["standoff"]) * c.approach
+        assert obj.clearance(on_line[None])[0] > -1e-9
+        if c.features["lateral_shift"] == 0.0:
+            assert abs(obj.clearance(on_line[None])[0]) < 1e-9
         assert obj.clearance(c.pose.pos[None])[0] > 0.0
+
+
+def test_contains_and_the_voxel_lookup_agree_with_the_clearance_sign() -> None:
+    obj = box_object(size=(0.05, 0.08, 0.04))
+    rng = np.random.default_rng(3)
+    points = rng.uniform([-0.05, -0.06, -0.01], [0.05, 0.06, 0.05], size=(4000, 3))
+    clearance = obj.clearance(points, cap=0.05)
+    inside = obj.contains(points)
+    np.testing.assert_array_equal(inside, clearance < 0.0)
+    # The voxel lookup is exact away from the surface (more than a voxel's diagonal).
+    far = np.abs(clearance) > 0.0015 * math.sqrt(3)
+    np.testing.assert_array_equal(obj.occupied(points)[far], inside[far])
+    assert inside.sum() > 100 and (~inside).sum() > 100
+    # Points outside the grid are outside the object; the shape of the input is kept.
+    assert not obj.occupied(np.array([[1.0, 0.0, 0.0]]))[0]
+    assert obj.occupied(points.reshape(40, 100, 3)).shape == (40, 100)
+
+
+def _pinching_sweep() -> ClosingSweep:
+    """A thumb at +y and a finger at -y, 2 cm ahead of the grasp site, each closing from 5 cm
+    out to 1 cm out in 8 postures; the finger moves 1 cm further than the thumb by the end."""
+    fractions = np.arange(1, 9) / 8
+    thumb = np.array([[[0.0, 0.05 - 0.04 * f, 0.02]] for f in fractions])
+    finger = np.array([[[0.0, -0.05 + 0.05 * f, 0.02]] for f in fractions])
+    return ClosingSweep(fractions, thumb, finger)
+
+
+def test_the_closing_sweep_finds_the_digit_that_meets_the_object_first() -> None:
+    sweep = _pinching_sweep()
+    obj = box_object(size=(0.02, 0.02, 0.04))  # y in [-0.01, 0.01], z in [0, 0.04]
+    identity = np.eye(3)
+    # Centred: the finger (at -0.05 + 0.05 f) enters at f = 0.875 (y = -0.00625), the thumb
+    # (0.05 - 0.04 f) only when fully closed (y = 0.01 is the face: it stays outside).
+    thumb, finger = sweep.first_contacts(obj, identity, np.zeros(3))
+    assert (thumb, finger) == (SWEEP_NEVER, pytest.approx(0.875))
+    # The hand moved 3 cm to -y (the object 3 cm towards the thumb): the thumb (now at
+    # y = 0.02 - 0.04 f) enters past the face y = 0.01 at f = 0.375 (y = 0.005), the finger
+    # never does.
+    thumb, finger = sweep.first_contacts(obj, identity, np.array([0.0, -0.03, 0.0]))
+    assert thumb == pytest.approx(0.375) and finger == SWEEP_NEVER
+    with pytest.raises(ConfigError, match=re.escape("sweep fractions must be increasing")):
+        ClosingSweep(np.array([0.5, 0.25]), np.zeros((2, 1, 3)), np.zeros((2, 1, 3)))
+    with pytest.raises(ConfigError, match=re.escape("sweep fractions must lie in (0, 1]")):
+        ClosingSweep(np.array([0.0, 1.0]), np.zeros((2, 1, 3)), np.zeros((2, 1, 3)))
+
+
+def test_candidates_score_the_closure_the_fingers_push_alone() -> None:
+    """With a sweep, every candidate reports where the thumb and the finger first meet the
+    object, and the unopposed closure is the finger's lead over the thumb (0 when the thumb
+    is first); shifting the hand away from the thumb brings the thumb's first contact
+    forward on a small object."""
+    base = small_hand()
+    hand = HandGeometry(
+        points=base.points,
+        thumb_tip=base.thumb_tip,
+        finger_tip=base.finger_tip,
+        aperture=base.aperture,
+        sweep=_pinching_sweep(),
+    )
+    obj = box_object(size=(0.02, 0.02, 0.1))
+    cfg = GraspConfig(azimuths=4, elevations=(0.0,), rolls=(0.0,), lateral_shifts=(0.0, 0.03))
+    candidates = synthesize_grasps(obj, hand, cfg)
+    for c in candidates:
+        f = c.features
+        assert f["unopposed_closure"] == pytest.approx(max(f["thumb_reach"] - f["finger_reach"], 0))
+    by_shift = {}
+    for c in candidates:
+        by_shift.setdefault(c.features["lateral_shift"], []).append(c.features["thumb_reach"])
+    assert min(by_shift[0.03]) < min(by_shift[0.0])
+    with pytest.raises(
+        ConfigError, match=re.escape("lateral shift must lie in [0, 0.1] m; got -0.01 m")
+    ):
+        GraspConfig(lateral_shifts=(-0.01,))
+    with pytest.raises(ConfigError, match=re.escape("lateral_shifts must hold at least one")):
+        GraspConfig(lateral_shifts=())
 
 
 def test_a_tall_thin_box_scores_a_higher_tipping_ratio_at_its_top_than_low() -> None:

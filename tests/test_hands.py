@@ -607,6 +607,23 @@ def test_motor_model_speed_limit_and_units_round_trip() -> None:
     np.testing.assert_allclose(motors.targets[:2], [1.1345, 1.396], atol=2e-3)
 
 
+def test_range_closure_drives_each_motor_to_its_range_end_in_the_preset_direction() -> None:
+    spec = mia_right()
+    motors = MotorModel(spec)
+    for preset in ("cylindrical", "pinch", "lateral"):
+        closed = motors.range_closure(preset)
+        for motor, value, target in zip(
+            spec.motors, closed, motors.preset_positions(preset), strict=True
+        ):
+            low, high = motor.range
+            expected = high if target > 0 else (low if target < 0 else 0.0)
+            assert value == pytest.approx(expected), (preset, motor.name)
+    # The open preset moves no motor.
+    np.testing.assert_array_equal(motors.range_closure("open"), np.zeros(motors.num_motors))
+    with pytest.raises(UnknownNameError, match="no preset 'fist'"):
+        motors.range_closure("fist")
+
+
 def test_motor_model_errors() -> None:
     motors = MotorModel(mia_right())
     with pytest.raises(

@@ -37,6 +37,7 @@ __all__ = [
     "ApproachContext",
     "ApproachPlan",
     "Seed004Approach",
+    "hand_shell_points",
     "make_approach",
     "open_hand_points",
 ]
@@ -140,10 +141,18 @@ def open_hand_points(
     Runs ``mj_forward`` on ``data``, whose hand joints must be at zero (the open hand, to within
     0.02 rad): call it on data fresh from ``mj_resetData``.
     """
+    return hand_shell_points(model, data, scene, hand)[0]
+
+
+def hand_shell_points(
+    model: mujoco.MjModel, data: mujoco.MjData, scene: CompiledScene, hand: HandSpec
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Vertices of the hand's visual shells in its current posture, in the hand root frame
+    (m), ``(N, 3)``, and the body each belongs to, ``(N,)``. Runs ``mj_forward`` on ``data``."""
     root = model.body(scene.prefix + hand.links[0].name).id
     mujoco.mj_forward(model, data)
     r_root, p_root = data.xmat[root].reshape(3, 3), data.xpos[root]
-    points = []
+    points, bodies = [], []
     for g in range(model.ngeom):
         if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_MESH or model.geom_group[g] != 2:
             continue
@@ -156,7 +165,8 @@ def open_hand_points(
             + data.geom_xpos[g]
         )
         points.append((world - p_root) @ r_root)
-    return np.vstack(points)
+        bodies.append(np.full(count, model.geom_bodyid[g], dtype=np.int64))
+    return np.vstack(points), np.concatenate(bodies)
 
 
 class Seed004Approach:

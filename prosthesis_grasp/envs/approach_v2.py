@@ -38,17 +38,21 @@ from prosthesis_grasp.envs.approach import (
     DEFAULT_TRAJECTORY,
     ApproachContext,
     ApproachPlan,
+    hand_shell_points,
     open_hand_points,
 )
 from prosthesis_grasp.errors import ModelError
 from prosthesis_grasp.trajectories import TrajectoryConfig
 from prosthesis_grasp.trajectories.grasps import (
+    ClosingSweep,
     GraspCandidate,
     GraspConfig,
     GraspSet,
     HandGeometry,
     HandPoints,
     ObjectGeometry,
+    _even_subsample,
+    rescored,
     sample_grasp_trajectory,
     synthesize_grasps,
 )
@@ -112,12 +116,14 @@ class GraspSynthesisApproach:
             tips = {s.name: s for s in hand.tip_sites}
             thumb_tip, finger_tip = site(_tip(tips, "thumb")), site(_tip(tips, "index"))
             closing = [grasp_inverse.apply(p) for p in _closing_postures(ctx)]
+            sweep = _closing_sweep(ctx)
             geometry = HandGeometry(
                 points=grasp_inverse.apply(root_points),
                 thumb_tip=thumb_tip,
                 finger_tip=finger_tip,
                 aperture=hand.max_aperture,
                 closing_points=np.vstack(closing) if closing else np.empty((0, 3)),
+                sweep=sweep,
             )
             cached = (geometry, HandPoints.of(root_points, self.grasp.path_points))
             self._hands[hand.name] = cached
@@ -138,8 +144,10 @@ class GraspSynthesisApproach:
             )
             pregrasp = float(max(self.config.pregrasp_distance or (0.08,)))
             key = _cache_key(ctx, hand, self.grasp, pregrasp, geometry.friction)
-            candidates = _load_candidates(key)
-            if candidates is None:
+            cached_candidates = _load_candidates(key)
+            if cached_candidates is not None:
+                candidates = rescored(cached_candidates, self.grasp)
+            else:
                 candidates = synthesize_grasps(
                     geometry,
                     hand,
@@ -180,7 +188,7 @@ class GraspSynthesisApproach:
 
 
 #: Bumped whenever the synthesis changes what it computes, so cached candidates are recomputed.
-_CACHE_VERSION = 1
+_CACHE_VERSION = 3
 
 
 def cache_dir() -> Path:
@@ -211,11 +219,14 @@ def _cache_key(
         repr(float(spec.scale)),
         repr(tuple(float(v) for v in spec.com)),
         ctx.hand.name,
-        repr(dataclasses.astuple(grasp)),
+        repr(grasp.synthesis_key()),
         repr((pregrasp, float(friction), float(ctx.table_height))),
     ):
         digest.update(part.encode())
-    for array in (hand.points, hand.closing_points, hand.thumb_tip, hand.finger_tip):
+    arrays = [hand.points, hand.closing_points, hand.thumb_tip, hand.finger_tip]
+    if hand.sweep is not None:
+        arrays += [hand.sweep.fractions, hand.sweep.thumb, hand.sweep.fingers]
+    for array in arrays:
         digest.update(np.ascontiguousarray(array, dtype=np.float64).tobytes())
     return digest.hexdigest()[:32]
 
@@ -297,6 +308,50 @@ def _closing_postures(ctx: ApproachContext) -> list[NDArray[np.float64]]:
         data.qpos[:] = saved
         mujoco.mj_forward(model, data)
     return out
+
+
+#: Closure fractions of the closing sweep's postures (:class:`~prosthesis_grasp.trajectories.
+#: grasps.ClosingSweep`), every motor at that fraction of its range in the closing preset's
+#: direction, as the scripted baselines close (synchronised): an eighth of the closure apart,
+#: about 8 mm of fingertip travel on the Mia.
+_SWEEP_FRACTIONS = tuple((k + 1) / 8 for k in range(8))
+#: Points kept per digit group and posture (an even subsample of its shells' vertices).
+_SWEEP_POINTS = 64
+
+
+def _closing_sweep(ctx: ApproachContext) -> ClosingSweep | None:
+    """The thumb's and the other digits' shell points (grasp frame) on the way to the closing
+    preset closed as far as the motors go; ``ctx.data``'s joint positions are restored
+    afterwards. ``None`` for a hand without the preset or without a thumb group."""
+    from prosthesis_grasp.hands import MotorModel
+
+    hand, model, data, scene = ctx.hand, ctx.scene.model, ctx.data, ctx.scene
+    if _CLOSING_PRESET not in hand.presets or "thumb" not in hand.finger_links:
+        return None
+    motors = MotorModel(hand)
+    closed = motors.range_closure(_CLOSING_PRESET)
+    thumb_bodies = [model.body(scene.prefix + link).id for link in hand.finger_links["thumb"]]
+    finger_bodies = [
+        model.body(scene.prefix + link).id
+        for group, links in hand.finger_links.items()
+        if group != "thumb"
+        for link in links
+    ]
+    grasp_inverse = hand.grasp_site.pose.inverse()
+    saved = data.qpos.copy()
+    thumb, fingers = [], []
+    try:
+        for fraction in _SWEEP_FRACTIONS:
+            for joint, value in motors.joint_targets(fraction * closed).items():
+                data.qpos[model.joint(scene.prefix + joint).qposadr[0]] = value
+            points, bodies = hand_shell_points(model, data, scene, hand)
+            points = grasp_inverse.apply(points)
+            thumb.append(_even_subsample(points[np.isin(bodies, thumb_bodies)], _SWEEP_POINTS))
+            fingers.append(_even_subsample(points[np.isin(bodies, finger_bodies)], _SWEEP_POINTS))
+    finally:
+        data.qpos[:] = saved
+        mujoco.mj_forward(model, data)
+    return ClosingSweep(np.array(_SWEEP_FRACTIONS), np.stack(thumb), np.stack(fingers))
 
 
 def _tip(tips: dict[str, Any], finger: str) -> str:

@@ -260,7 +260,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
       the object); ``seed004`` gives v0's goal poses for the same seed and object. Contact
       physics: object-table friction 0.4 from explicit contact pairs (v0: the object's own,
       by MuJoCo's maximum rule), randomised with the object's friction; ``arm=`` makes the
-      simulated arm compliant. The catalog holds 108 objects (v0: 36).
+      simulated arm compliant. The catalog holds 108 objects (v0: 36). v2's candidates range
+      over standoffs and lateral shifts too, and their score weighs the closing sweep (where
+      the thumb and the fingers first meet the object).
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its

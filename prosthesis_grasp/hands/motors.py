@@ -84,6 +84,18 @@ class MotorModel:
         targets = self.spec.preset(name)
         return np.array([targets[m] for m in self.spec.motor_names])
 
+    def range_closure(self, name: str) -> NDArray[np.float64]:
+        """Motor positions (rad) with each motor at the end of its range in the direction of
+        preset ``name`` (a motor the preset leaves at zero stays there): the targets of a
+        grasp closed as far as the motors go, which on an object stop at contact and press
+        with the motors' torque limits.
+
+        Raises:
+            UnknownNameError: listing the presets that exist.
+        """
+        direction = np.sign(self.preset_positions(name))
+        return np.where(direction > 0, self._high, np.where(direction < 0, self._low, 0.0))
+
     # ------------------------------------------------------------------------------ commands
     def _vector(self, name: str, command: ArrayLike | Mapping[str, float]) -> NDArray[np.float64]:
         if isinstance(command, Mapping):

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from prosthesis_grasp._checks import check_choice, check_range
 from prosthesis_grasp.errors import ConfigError
-from prosthesis_grasp.hands import HandSpec
+from prosthesis_grasp.hands import HandSpec, MotorModel
 
 __all__ = [
     "BASELINES",
@@ -148,8 +148,7 @@ class _Scripted(_Baseline):
     def full_closure(self, preset: str) -> NDArray[np.float64]:
         """Each motor driven to the end of its range in the preset's direction: on an object the
         fingers stop at contact and press with the motors' torque limits."""
-        direction = np.sign([self.spec.preset(preset)[m] for m in self.spec.motor_names])
-        return np.where(direction > 0, self.high, np.where(direction < 0, self.low, 0.0))
+        return MotorModel(self.spec).range_closure(preset)
 
 
 class CloseAtGoalBaseline(_Scripted):

@@ -1,11 +1,13 @@
 """Grasp synthesis from an object's geometry: candidate goal poses, scored without physics.
 
 A candidate is a goal pose of the palm's grasp frame (+z the approach axis) in the object frame,
-one per approach direction (azimuth and elevation), roll about the approach axis and aim
-height. The goal lies where a ray along the approach axis through the aim point meets the
-object's convex hull (so the opening of a mug or a cup cannot swallow it), ``surface_offset``
-before it. Each candidate is scored by cheap geometry of the open hand (a point set in the grasp
-frame) against the object's collision pieces and the table:
+one per approach direction (azimuth and elevation), roll about the approach axis, aim height,
+standoff and lateral shift. The goal lies where a ray along the approach axis through the aim
+point meets the object's convex hull (so the opening of a mug or a cup cannot swallow it),
+``surface_offset`` plus the standoff before it, moved the lateral shift across the axis away
+from the thumb (the object then sits where the closing thumb and fingers meet). Each candidate
+is scored by cheap geometry of the open hand (a point set in the grasp frame) against the
+object's collision pieces and the table:
 
 - clearance: the open hand must not penetrate the object or come near the table anywhere on
   the straight final segment (pre-grasp to goal);
@@ -14,7 +16,12 @@ frame) against the object's collision pieces and the table:
   the approach pushes, so ``h mu / r`` times that part is penalised;
 - width: the object's extent across the hand's closing direction (thumb tip to index tip)
   against the hand's aperture;
-- thumb side: an open thumb tip above the object's top closes over its rim and tips it.
+- thumb side: an open thumb tip above the object's top closes over its rim and tips it;
+- closing sweep: the hand's digits in eight postures on the way to closed
+  (:class:`ClosingSweep`) tell at which closure the thumb and the other digits first enter the
+  object; fingers that meet it well before the thumb push it away from the thumb (the
+  commonest close-at-goal failure on low and small objects), a thumb that never meets it
+  leaves it unopposed.
 
 :func:`sample_grasp_trajectory` then plays a user's reach: a start on the dome (seed 004
 5.1.3, Eq. 5.2), the candidate that suits that start (score minus a cost on the angle between
@@ -28,6 +35,7 @@ trimesh: the caller supplies the hand as points (:class:`HandGeometry`).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import logging
 import math
 import weakref
@@ -67,23 +75,30 @@ _TABLE_CLEARANCE_CAP = 0.05
 #: The score's weights fitted by ``python -m prosthesis_grasp.envs.grasp_tuning
 #: --episodes-per-object 8 --workers 2`` (log-odds of success per unit of each feature, within
 #: an object): 648 close-at-goal episodes on the 81 seen objects with candidates chosen
-#: without the score (38.3% success); held-out log loss 0.390 against
-#: 0.592 for the objects' own rates.
+#: without the score (18.1% success); held-out log loss 0.297 against
+#: 0.471 for the objects' own rates.
 FITTED_WEIGHTS: tuple[tuple[str, float], ...] = (
-    ("elevation_sin", -2.863),
-    ("roll_cos", 1.048),
-    ("roll_sin_abs", -0.6028),
-    ("elevation_x_roll_sin", 0.346),
-    ("elevation_x_roll_cos", -0.1473),
-    ("feasible", 2.289),
-    ("tipping_ratio", -0.2873),
-    ("width_fraction", 0.198),
-    ("aim_fraction", -3.034),
-    ("standoff", -120.9),
-    ("table_clearance", 31.38),
-    ("finger_clearance", 37.38),
-    ("thumb_over_top", -53.94),
+    ("elevation_sin", -1.104),
+    ("roll_cos", 0.8135),
+    ("roll_sin_abs", 1.455),
+    ("elevation_x_roll_sin", -0.7615),
+    ("elevation_x_roll_cos", -0.2316),
+    ("feasible", 0.0),
+    ("tipping_ratio", -0.13),
+    ("width_fraction", -1.803),
+    ("aim_fraction", -2.103),
+    ("standoff", -116.7),
+    ("table_clearance", -0.7324),
+    ("finger_clearance", 32.39),
+    ("thumb_over_top", -49.48),
+    ("thumb_reach", -2.253),
+    ("finger_reach", 0.6216),
+    ("unopposed_closure", 0.1966),
+    ("lateral_shift", 32.08),
 )
+#: Edge (m) of the voxels of :meth:`ObjectGeometry.occupied` (a fingertip's travel between two
+#: postures of the closing sweep is about 8 mm).
+_VOXEL = 0.0015
 #: Bearings (rad) at which the base's least reach is looked for.
 _BASE_BEARINGS = tuple(k * math.pi / 8 for k in range(16))
 
@@ -104,10 +119,16 @@ SCORE_FEATURES = (
     "table_clearance",
     "finger_clearance",
     "thumb_over_top",
+    "thumb_reach",
+    "finger_reach",
+    "unopposed_closure",
+    "lateral_shift",
 )
 
 __all__ = [
     "SCORE_FEATURES",
+    "SWEEP_NEVER",
+    "ClosingSweep",
     "GraspCandidate",
     "GraspConfig",
     "GraspSet",
@@ -117,6 +138,8 @@ __all__ = [
     "ObjectGeometry",
     "grasp_rotation",
     "path_clearance",
+    "rank_candidates",
+    "rescored",
     "sample_grasp_trajectory",
     "synthesize_grasps",
 ]
@@ -127,6 +150,58 @@ def _even_subsample(points: NDArray[np.float64], n: int) -> NDArray[np.float64]:
     if len(points) <= n:
         return points
     return points[np.linspace(0, len(points) - 1, n).round().astype(int)]
+
+
+#: The closure fraction recorded for a digit that never reaches the object in the sweep.
+SWEEP_NEVER = 1.25
+
+
+@dataclass(frozen=True, eq=False)
+class ClosingSweep:
+    """The hand closing in the air, as postures: where its digits go on the way to closed.
+
+    Placed at a candidate's goal, the sweep tells which digit meets the object first and how
+    far the hand has closed by then. Fingers that touch well before the thumb push the object
+    away from it (the object slides off before the thumb arrives): the commonest failure of a
+    close-at-goal grasp on low or small objects.
+
+    Attributes:
+        fractions: ``(K,)`` closure fractions of the postures (increasing, in (0, 1]).
+        thumb: ``(K, Nt, 3)`` points on the thumb in each posture (grasp frame, m).
+        fingers: ``(K, Nf, 3)`` points on the other digits in each posture.
+    """
+
+    fractions: NDArray[np.float64]
+    thumb: NDArray[np.float64]
+    fingers: NDArray[np.float64]
+
+    def __post_init__(self) -> None:
+        fractions = as_array("sweep fractions", self.fractions, (None,))
+        if len(fractions) == 0 or np.any(np.diff(fractions) <= 0):
+            raise ConfigError(
+                f"sweep fractions must be increasing and at least one; got {fractions.tolist()}"
+            )
+        if fractions[0] <= 0.0 or fractions[-1] > 1.0:
+            raise ConfigError(f"sweep fractions must lie in (0, 1]; got {fractions.tolist()}")
+        k = len(fractions)
+        object.__setattr__(self, "fractions", fractions)
+        object.__setattr__(self, "thumb", as_array("sweep thumb points", self.thumb, (k, None, 3)))
+        object.__setattr__(
+            self, "fingers", as_array("sweep finger points", self.fingers, (k, None, 3))
+        )
+
+    def first_contacts(
+        self, obj: ObjectGeometry, rotation: NDArray[np.float64], goal: NDArray[np.float64]
+    ) -> tuple[float, float]:
+        """The closure fractions at which the thumb and the other digits first enter ``obj``
+        with the grasp frame at (``rotation``, ``goal``) in the object frame;
+        :data:`SWEEP_NEVER` for one that does not reach it closed."""
+
+        def first(points: NDArray[np.float64]) -> float:
+            hits = np.flatnonzero(obj.occupied(points @ rotation.T + goal).any(axis=1))
+            return float(self.fractions[hits[0]]) if hits.size else SWEEP_NEVER
+
+        return first(self.thumb), first(self.fingers)
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,6 +219,8 @@ class HandGeometry:
         palm_depth: points with ``z`` below this (m, grasp frame) belong to the palm and the
             back of the hand; points above it (the open fingers and thumb ahead of the palm)
             are the ones whose clearance from the object the score rewards.
+        sweep: the digits' closing postures (``None``: the features that need them, the
+            first contacts, read :data:`SWEEP_NEVER` for every candidate).
     """
 
     points: NDArray[np.float64]
@@ -152,6 +229,7 @@ class HandGeometry:
     aperture: float
     closing_points: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 3)))
     palm_depth: float = 0.005
+    sweep: ClosingSweep | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", as_array("hand points", self.points, (None, 3)))
@@ -161,6 +239,14 @@ class HandGeometry:
             self, "closing_points", as_array("closing points", self.closing_points, (None, 3))
         )
         check_range("hand aperture", self.aperture, 0.01, 0.5, unit="m")
+
+    @property
+    def thumb_side(self) -> NDArray[np.float64]:
+        """Unit vector across the approach axis towards the thumb (grasp frame): the part of
+        the fingertip-to-thumb-tip direction square to +z."""
+        v = self.thumb_tip - self.finger_tip
+        v = v - v[2] * np.array([0.0, 0.0, 1.0])
+        return v / np.linalg.norm(v)
 
     @property
     def closing_axis(self) -> NDArray[np.float64]:
@@ -308,6 +394,68 @@ class ObjectGeometry:
             best = np.minimum(best, np.linalg.norm(flat - sphere[:3], axis=1) - sphere[3])
         return best.reshape(p.shape[:-1])
 
+    def contains(self, points: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Whether each of the points ``(..., 3)`` lies inside a collision piece (exact).
+
+        Cheaper than :meth:`clearance` where only the sign matters: each hull piece tests
+        only the points inside its bounding box (the hand's points near an object fall in
+        the boxes of a few of its pieces).
+        """
+        p = np.asarray(points, dtype=np.float64)
+        flat = p.reshape(-1, 3)
+        inside = np.zeros(len(flat), dtype=bool)
+        for planes, box in zip(self.planes, self.piece_boxes, strict=True):
+            candidates = np.flatnonzero(~inside & ((flat >= box[0]) & (flat <= box[1])).all(axis=1))
+            if candidates.size:
+                distances = flat[candidates] @ planes[:, :3].T + planes[:, 3]
+                inside[candidates[(distances < 0.0).all(axis=1)]] = True
+        for sphere in self.spheres:
+            offsets = flat - sphere[:3]
+            inside |= np.einsum("ij,ij->i", offsets, offsets) < sphere[3] ** 2
+        return inside.reshape(p.shape[:-1])
+
+    def occupied(self, points: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """:meth:`contains` to within :data:`_VOXEL` (m): a lookup in a voxel grid of the
+        pieces built on the first call (the closing sweep tests about a thousand points per
+        candidate; a lookup costs about 1/50 of the exact test)."""
+        grid = self.__dict__.get("_grid")
+        if grid is None:
+            grid = self._voxel_grid()
+            object.__setattr__(self, "_grid", grid)
+        lo, occupancy = grid
+        p = np.asarray(points, dtype=np.float64)
+        index = np.floor((p.reshape(-1, 3) - lo) / _VOXEL).astype(np.int64)
+        inside = ((index >= 0) & (index < occupancy.shape)).all(axis=1)
+        out = np.zeros(len(index), dtype=bool)
+        i = index[inside]
+        out[inside] = occupancy[i[:, 0], i[:, 1], i[:, 2]]
+        return out.reshape(p.shape[:-1])
+
+    def _voxel_grid(self) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+        """The lower corner and the occupancy of the voxels over the bounding box: a voxel is
+        occupied when its centre lies inside a piece. Each piece tests only the block of voxel
+        centres inside its own bounding box."""
+        lo, hi = self.bounds
+        shape = np.maximum(np.ceil((hi - lo) / _VOXEL).astype(int), 1)
+        axes = [lo[i] + (np.arange(shape[i]) + 0.5) * _VOXEL for i in range(3)]
+        occupancy = np.zeros(tuple(shape), dtype=bool)
+        for planes, box in zip(self.planes, self.piece_boxes, strict=True):
+            first = np.clip(np.ceil((box[0] - lo) / _VOXEL - 0.5).astype(int), 0, shape)
+            last = np.clip(np.floor((box[1] - lo) / _VOXEL - 0.5).astype(int) + 1, 0, shape)
+            if np.any(last <= first):
+                continue
+            block = np.stack(
+                np.meshgrid(*(axes[i][first[i] : last[i]] for i in range(3)), indexing="ij"),
+                axis=-1,
+            )
+            distances = block @ planes[:, :3].T + planes[:, 3]
+            view = occupancy[first[0] : last[0], first[1] : last[1], first[2] : last[2]]
+            view |= (distances < 0.0).all(axis=-1)
+        if len(self.spheres):
+            centres = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+            occupancy |= self.contains(centres)
+        return lo, occupancy
+
     def base_radius(self, direction: NDArray[np.float64]) -> float:
         """Distance (m) from the centre of mass to the support polygon's edge along a horizontal
         unit ``direction``: the lever arm that resists tipping by a push that way."""
@@ -331,9 +479,14 @@ class GraspConfig:
             thumb up, as Eq. 5.2 orients the start).
         aim_fractions: aim heights as fractions of the object's height.
         surface_offset: the goal lies this far (m) before the hull along the approach axis.
-        standoffs: further distances (m) tried in turn for a candidate whose hand would come
-            too close to the table at the goal (a low object: the palm stands off and the
-            long fingers reach around it).
+        standoffs: further distances (m) from the object along the approach axis, each a
+            candidate: standing off lifts the closing hand off the table (a low object) and
+            moves the object out from the palm towards where the thumb meets the fingers.
+        lateral_shifts: distances (m) the hand is moved across the approach axis away from
+            the thumb's side, each a candidate: the object then sits nearer the thumb, where
+            the closing thumb and fingers meet (the Mia's meet about 4 cm to the thumb's side
+            of its grasp site), instead of in front of the palm's centre, where the fingers
+            reach a small object alone and push it away.
         min_object_clearance: least clearance (m) of the open hand from the object on the
             straight final segment; closer candidates are dropped.
         min_table_clearance: least height (m) of the open hand above the table there, and of
@@ -358,7 +511,8 @@ class GraspConfig:
     rolls: tuple[float, ...] = (0.0, math.pi / 2, -math.pi / 2, math.pi)
     aim_fractions: tuple[float, ...] = (0.4, 0.55, 0.75)
     surface_offset: float = 0.005
-    standoffs: tuple[float, ...] = (0.0, 0.015, 0.03)
+    standoffs: tuple[float, ...] = (0.0, 0.015, 0.03, 0.045)
+    lateral_shifts: tuple[float, ...] = (0.0, 0.02, 0.04)
     min_object_clearance: float = 0.001
     min_table_clearance: float = 0.005
     finger_clearance_cap: float = 0.02
@@ -368,6 +522,15 @@ class GraspConfig:
     path_margin: float = 0.002
     path_points: int = 160
     max_resamples: int = 30
+
+    def synthesis_key(self) -> tuple[Any, ...]:
+        """The fields the candidates' poses and features depend on (not the score's weights,
+        nor how a reach is sampled): what a cache of candidates is keyed by."""
+        return (
+            self.azimuths, self.elevations, self.rolls, self.aim_fractions,
+            self.surface_offset, self.standoffs, self.lateral_shifts, self.min_object_clearance,
+            self.min_table_clearance, self.finger_clearance_cap, self.path_points,
+        )  # fmt: skip
 
     def __post_init__(self) -> None:
         unknown = sorted({name for name, _ in self.weights} - set(SCORE_FEATURES))
@@ -394,6 +557,11 @@ class GraspConfig:
             raise ConfigError("standoffs must hold at least one value; got none")
         for v in self.standoffs:
             check_range("standoff", v, 0.0, 0.1, unit="m")
+        object.__setattr__(self, "lateral_shifts", tuple(float(v) for v in self.lateral_shifts))
+        if not self.lateral_shifts:
+            raise ConfigError("lateral_shifts must hold at least one value; got none")
+        for v in self.lateral_shifts:
+            check_range("lateral shift", v, 0.0, 0.1, unit="m")
         check_range("surface_offset", self.surface_offset, 0.0, 0.1, unit="m")
         check_range("path_margin", self.path_margin, -0.01, 0.05, unit="m")
         check_range("choice_temperature", self.choice_temperature, 0.0, 10.0)
@@ -526,6 +694,7 @@ def synthesize_grasps(
     points = hand.subsampled(cfg.path_points)
     fingers = points[:, 2] > hand.palm_depth
     closing = hand.closing_axis
+    thumb_side = hand.thumb_side
     out: list[GraspCandidate] = []
     rejected: list[GraspCandidate] = []
     for azimuth in np.arange(cfg.azimuths) * (2.0 * math.pi / cfg.azimuths):
@@ -539,25 +708,43 @@ def synthesize_grasps(
                 hit = first_hit(obj.hull, target - 1.0 * z, z)
                 if hit is None:
                     continue
-                # Nearer standoffs first; a roll whose open or closing hand would come too
-                # close to the table (a low object) is tried again standing farther off.
-                pending = list(cfg.rolls)
-                for standoff in cfg.standoffs:
-                    if not pending:
-                        break
-                    goal = hit[0] - (cfg.surface_offset + standoff) * z
-                    last = standoff == cfg.standoffs[-1]
-                    for roll in list(pending):
-                        c = _candidate(
-                            obj, hand, cfg, points, fingers, closing, table_height,
-                            pregrasp_distance, float(azimuth), elevation, aim, roll, goal,
-                            hit[0], standoff,
-                        )  # fmt: skip
-                        if c.features["feasible"]:
-                            out.append(c)
-                            pending.remove(roll)
-                        elif last:
-                            rejected.append(c)
+                # Every standoff and lateral shift is a candidate: standing off lifts the
+                # closing hand off the table (a low object) and moves the object out from the
+                # palm, a shift moves it towards where the thumb meets the fingers (a small
+                # one). A shifted hand's line meets the hull where it does, or, if that is
+                # farther or it misses, at the central hit's depth: the goal stays outside the
+                # hull. A roll with no feasible candidate keeps its farthest unshifted one as a
+                # rejected one.
+                depth = float((hit[0] - target) @ z)
+                feasible_rolls: set[float] = set()
+                for roll in cfg.rolls:
+                    rotation = grasp_rotation(float(azimuth), elevation, roll)
+                    side = rotation @ thumb_side
+                    for shift in cfg.lateral_shifts:
+                        line = target - shift * side
+                        t = depth
+                        if shift > 0.0:
+                            shifted = first_hit(obj.hull, line - 1.0 * z, z)
+                            if shifted is not None:
+                                t = min(t, float((shifted[0] - line) @ z))
+                        surface = line + t * z
+                        for standoff in cfg.standoffs:
+                            # Only a roll's farthest unshifted pose can stand for it among the
+                            # rejected ones; the others are dropped at their first failed check.
+                            keep = standoff == cfg.standoffs[-1] and shift == cfg.lateral_shifts[0]
+                            goal = surface - (cfg.surface_offset + standoff) * z
+                            c = _candidate(
+                                obj, hand, cfg, points, fingers, closing, table_height,
+                                pregrasp_distance, float(azimuth), elevation, aim, roll,
+                                rotation, goal, surface, standoff, shift, keep,
+                            )  # fmt: skip
+                            if c is None:
+                                continue
+                            if c.features["feasible"]:
+                                out.append(c)
+                                feasible_rolls.add(roll)
+                            elif keep and roll not in feasible_rolls:
+                                rejected.append(c)
     if not out and not rejected:
         raise InfeasibleTrajectoryError(
             "no ray along any candidate approach axis meets the object's convex hull; is the "
@@ -581,8 +768,27 @@ def synthesize_grasps(
             "the table; using the %d least-bad (worst margin %.1f mm)",
             cfg.min_object_clearance * 1e3, cfg.min_table_clearance * 1e3, len(out), best * 1e3,
         )  # fmt: skip
-    out.sort(key=lambda c: -c.score)
-    return out
+    return rank_candidates(out)
+
+
+def rank_candidates(candidates: Sequence[GraspCandidate]) -> list[GraspCandidate]:
+    """``candidates`` best first: by score, ties by their parameters (the same order whatever
+    order they come in, e.g. read back from a cache)."""
+    return sorted(
+        candidates,
+        key=lambda c: (
+            -c.score, c.azimuth, c.elevation, c.aim_fraction, c.features.get("standoff", 0.0),
+            c.roll, c.features.get("lateral_shift", 0.0),
+        ),
+    )  # fmt: skip
+
+
+def rescored(candidates: Sequence[GraspCandidate], config: GraspConfig) -> list[GraspCandidate]:
+    """``candidates`` scored with ``config``'s weights and ranked (:func:`rank_candidates`):
+    their features do not depend on the weights, so a cache of them serves every score."""
+    return rank_candidates(
+        [dataclasses.replace(c, score=_score(c.features, config)) for c in candidates]
+    )
 
 
 def _candidate(
@@ -598,19 +804,28 @@ def _candidate(
     elevation: float,
     aim: float,
     roll: float,
+    rotation: NDArray[np.float64],
     goal: NDArray[np.float64],
     surface: NDArray[np.float64],
     standoff: float,
-) -> GraspCandidate:
-    """One candidate, its clearances checked along the straight final segment and scored."""
-    rotation = grasp_rotation(azimuth, elevation, roll)
+    shift: float,
+    keep: bool,
+) -> GraspCandidate | None:
+    """One candidate, its clearances checked along the straight final segment and scored;
+    ``None`` for one that fails a clearance, unless ``keep`` (then it is scored and marked
+    infeasible). The checks run cheapest first: about 19 of 20 candidates fail one, and the
+    features (the width, the closing sweep) cost more than the checks."""
     segment = _segment_points(points, rotation, goal, pregrasp_distance)
     min_table = float(segment[..., 2].min()) - table_height
     if len(hand.closing_points):
         closing_low = float((hand.closing_points @ rotation.T)[:, 2].min()) + goal[2]
         min_table = min(min_table, closing_low - table_height)
+    if not keep and min_table < cfg.min_table_clearance:
+        return None
     object_clear = obj.clearance(segment, cap=cfg.finger_clearance_cap)
     min_object = float(object_clear.min())
+    if not keep and min_object < cfg.min_object_clearance:
+        return None
     features = _features(
         obj, hand, rotation, goal, surface, object_clear[-1], fingers, closing,
         obj.surface_points, table_height,
@@ -629,6 +844,7 @@ def _candidate(
         table_clearance=min(min_table, _TABLE_CLEARANCE_CAP),
         aim_fraction=float(aim),
         standoff=float(standoff),
+        lateral_shift=float(shift),
         feasible=float(feasible),
     )
     return GraspCandidate(
@@ -686,6 +902,10 @@ def _features(
     width = float(spread.max() - spread.min())
     finger_clear = goal_clearance[fingers]
     closing_world = rotation @ closing
+    if hand.sweep is None:
+        thumb_reach = finger_reach = SWEEP_NEVER
+    else:
+        thumb_reach, finger_reach = hand.sweep.first_contacts(obj, rotation, goal)
     return {
         "elevation_sin": float(-z[2]),
         "closing_vertical": abs(float(closing_world[2])),
@@ -695,6 +915,12 @@ def _features(
         "width_fraction": width / hand.aperture,
         "thumb_over_top": max(float(thumb[2]) - top, 0.0),
         "finger_clearance": float(finger_clear.min()) if finger_clear.size else 0.0,
+        "thumb_reach": thumb_reach,
+        "finger_reach": finger_reach,
+        # The closure over which the fingers press on the object before the thumb meets it:
+        # they push it away from the thumb for that long (a top grasp of a pebble, a bowl's
+        # rim met by the index alone).
+        "unopposed_closure": max(thumb_reach - finger_reach, 0.0),
     }
 
 

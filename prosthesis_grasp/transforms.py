@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -187,7 +188,9 @@ def unit_matrix_to_quat(matrix: NDArray[np.float64]) -> NDArray[np.float64]:
     return _canonical_one(w, x, y, z)
 
 
-def _product(w1, x1, y1, z1, w2, x2, y2, z2):  # type: ignore[no-untyped-def]
+def _product(
+    w1: Any, x1: Any, y1: Any, z1: Any, w2: Any, x2: Any, y2: Any, z2: Any
+) -> tuple[Any, Any, Any, Any]:
     """The Hamilton product's components, for floats or arrays alike."""
     return (
         w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.errors import ConfigError, UnknownNameError
 from prosthesis_grasp.trajectories import (
     InfeasibleTrajectoryError,
     Trajectory,
@@ -193,6 +193,34 @@ def test_candidates_score_the_closure_the_fingers_push_alone() -> None:
         GraspConfig(lateral_shifts=(-0.01,))
     with pytest.raises(ConfigError, match=re.escape("lateral_shifts must hold at least one")):
         GraspConfig(lateral_shifts=())
+
+
+def test_fallback_keeps_the_nearest_clear_standoff_and_all_keeps_every_one() -> None:
+    obj, hand = box_object(), small_hand()
+    base = dict(azimuths=4, elevations=(0.0,), rolls=(0.0,), aim_fractions=(0.5,))
+    fallback = synthesize_grasps(obj, hand, GraspConfig(**base))
+    every = synthesize_grasps(obj, hand, GraspConfig(**base, standoff_mode="all"))
+    # A box 6 cm wide clears the small hand at the nearest standoff from every side.
+    assert sorted(c.features["standoff"] for c in fallback) == [0.0] * 4
+    assert sorted({c.features["standoff"] for c in every}) == [0.0, 0.015, 0.03]
+    assert len(every) == 12
+    with pytest.raises(
+        UnknownNameError,
+        match=re.escape("no standoff_mode 'some'; standoff_modes are: all, fallback"),
+    ):
+        GraspConfig(standoff_mode="some")
+
+
+def test_the_sweep_candidate_set_is_the_v2_sweep_approach() -> None:
+    from prosthesis_grasp.envs.approach import make_approach
+    from prosthesis_grasp.trajectories.grasps import FITTED_WEIGHTS, SWEEP_WEIGHTS
+
+    v2, sweep = make_approach("v2", None, 20.0), make_approach("v2_sweep", None, 20.0)
+    assert (v2.name, sweep.name) == ("v2", "v2_sweep")
+    assert v2.grasp.weights == FITTED_WEIGHTS and v2.grasp.lateral_shifts == (0.0,)
+    assert sweep.grasp.weights == SWEEP_WEIGHTS and sweep.grasp.standoff_mode == "all"
+    assert sweep.grasp.lateral_shifts == (0.0, 0.02, 0.04)
+    assert v2.grasp.synthesis_key() != sweep.grasp.synthesis_key()
 
 
 def test_a_tall_thin_box_scores_a_higher_tipping_ratio_at_its_top_than_low() -> None:

@@ -78,7 +78,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     record.add_argument("--split", default="seen", help="seen or unseen objects (default seen)")
     record.add_argument("--split-kind", default=None, help="instance or category split")
     record.add_argument(
-        "--approach", default=None, help="the simulated user's approach: v2 (default) or seed004"
+        "--approach",
+        default=None,
+        help="the simulated user's approach: v2 (default), v2_sweep or seed004",
     )
     record.add_argument(
         "--objects",

@@ -80,16 +80,18 @@ class GraspSynthesisApproach:
         control_rate: the environment's control rate (Hz).
         grasp: the candidate set and score (:class:`~prosthesis_grasp.trajectories.grasps.
             GraspConfig` defaults when ``None``).
+        name: the approach's name in results (``v2``; ``v2_sweep`` for
+            :meth:`~prosthesis_grasp.trajectories.grasps.GraspConfig.with_closing_sweep`).
     """
-
-    name = "v2"
 
     def __init__(
         self,
         trajectory: TrajectoryConfig | None = None,
         control_rate: float = 20.0,
         grasp: GraspConfig | None = None,
+        name: str = "v2",
     ) -> None:
+        self.name = name
         config = trajectory or V2_TRAJECTORY
         if config.pregrasp_distance is None:
             config = dataclasses.replace(config, pregrasp_distance=V2_TRAJECTORY.pregrasp_distance)

@@ -18,6 +18,7 @@ weights to paste into ``FITTED_WEIGHTS``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import multiprocessing
@@ -33,14 +34,20 @@ from prosthesis_grasp.trajectories.grasps import SCORE_FEATURES, GraspConfig
 __all__ = ["collect_episodes", "fit_score", "main"]
 
 
-def _run_objects(args: tuple[list[str], int, int, float, str]) -> list[dict[str, Any]]:
+def _run_objects(args: tuple[list[str], int, int, float, str, bool]) -> list[dict[str, Any]]:
     """One worker: ``episodes`` episodes per object with nearly random candidate choice."""
-    names, episodes, base_seed, temperature, agent_name = args
+    names, episodes, base_seed, temperature, agent_name, sweep = args
     import prosthesis_grasp as pg
     from prosthesis_grasp.envs.approach_v2 import GraspSynthesisApproach
     from prosthesis_grasp.policies.baselines import make_baseline
 
-    approach = GraspSynthesisApproach(grasp=GraspConfig(weights=(), choice_temperature=temperature))
+    approach = GraspSynthesisApproach(
+        grasp=dataclasses.replace(
+            GraspConfig.with_closing_sweep() if sweep else GraspConfig(),
+            weights=(),
+            choice_temperature=temperature,
+        )
+    )
     env = pg.make_env("mia_grasp", approach=approach, split="seen")
     agent = make_baseline(agent_name, env)
     rows = []
@@ -82,11 +89,14 @@ def collect_episodes(
     base_seed: int = 0,
     temperature: float = 1.0,
     agent: str = "close_at_goal",
+    sweep: bool = False,
 ) -> list[dict[str, Any]]:
     """Run the episodes (sharded by object over ``workers`` processes) and return one row per
-    episode: the object, its seed, the outcome and the chosen candidate's features."""
+    episode: the object, its seed, the outcome and the chosen candidate's features (``sweep``:
+    on :meth:`~prosthesis_grasp.trajectories.grasps.GraspConfig.with_closing_sweep`'s
+    candidate set)."""
     shards = [list(objects[i::workers]) for i in range(workers)]
-    jobs = [(s, episodes_per_object, base_seed, temperature, agent) for s in shards if s]
+    jobs = [(s, episodes_per_object, base_seed, temperature, agent, sweep) for s in shards if s]
     if workers == 1:
         return [row for job in jobs for row in _run_objects(job)]
     with multiprocessing.get_context("spawn").Pool(len(jobs)) as pool:
@@ -172,6 +182,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--temperature", type=float, default=1.0)
     parser.add_argument("--agent", default="close_at_goal")
+    parser.add_argument(
+        "--sweep",
+        action="store_true",
+        help="tune the v2_sweep candidate set (SWEEP_WEIGHTS) instead of v2's (FITTED_WEIGHTS)",
+    )
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     from prosthesis_grasp.objects import Catalog
@@ -184,6 +199,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         base_seed=args.seed,
         temperature=args.temperature,
         agent=args.agent,
+        sweep=args.sweep,
     )
     args.out.mkdir(parents=True, exist_ok=True)
     with (args.out / "episodes.jsonl").open("w") as f:

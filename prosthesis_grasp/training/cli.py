@@ -386,7 +386,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     evaluate.add_argument("--autonomy", default=None, help="autonomous or confirm")
     evaluate.add_argument("--split-kind", default=None, help="instance or category split")
     evaluate.add_argument(
-        "--approach", default=None, help="the simulated user's approach: v2 (default) or seed004"
+        "--approach",
+        default=None,
+        help="the simulated user's approach: v2 (default), v2_sweep or seed004",
     )
     evaluate.add_argument("--arm", default=None, help="rigid (default) or human (compliant)")
     evaluate.set_defaults(handler=_eval)

@@ -48,7 +48,7 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import ConvexHull
 
-from prosthesis_grasp._checks import as_array, check_range
+from prosthesis_grasp._checks import as_array, check_choice, check_range
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.trajectories.config import TrajectoryConfig
 from prosthesis_grasp.trajectories.generate import _try_plan, as_generator
@@ -75,9 +75,29 @@ _TABLE_CLEARANCE_CAP = 0.05
 #: The score's weights fitted by ``python -m prosthesis_grasp.envs.grasp_tuning
 #: --episodes-per-object 8 --workers 2`` (log-odds of success per unit of each feature, within
 #: an object): 648 close-at-goal episodes on the 81 seen objects with candidates chosen
-#: without the score (18.1% success); held-out log loss 0.297 against
-#: 0.471 for the objects' own rates.
+#: without the score (38.3% success); held-out log loss 0.390 against
+#: 0.592 for the objects' own rates.
 FITTED_WEIGHTS: tuple[tuple[str, float], ...] = (
+    ("elevation_sin", -2.863),
+    ("roll_cos", 1.048),
+    ("roll_sin_abs", -0.6028),
+    ("elevation_x_roll_sin", 0.346),
+    ("elevation_x_roll_cos", -0.1473),
+    ("feasible", 2.289),
+    ("tipping_ratio", -0.2873),
+    ("width_fraction", 0.198),
+    ("aim_fraction", -3.034),
+    ("standoff", -120.9),
+    ("table_clearance", 31.38),
+    ("finger_clearance", 37.38),
+    ("thumb_over_top", -53.94),
+)
+#: The weights of :meth:`GraspConfig.with_closing_sweep`'s score, fitted by ``python -m
+#: prosthesis_grasp.envs.grasp_tuning --sweep --episodes-per-object 8 --workers 2`` (log-odds of
+#: success per unit of each feature, within an object): 648 close-at-goal episodes on the 81
+#: seen objects with candidates chosen without the score (18.1% success); held-out log loss
+#: 0.297 against 0.471 for the objects' own rates.
+SWEEP_WEIGHTS: tuple[tuple[str, float], ...] = (
     ("elevation_sin", -1.104),
     ("roll_cos", 0.8135),
     ("roll_sin_abs", 1.455),
@@ -126,8 +146,10 @@ SCORE_FEATURES = (
 )
 
 __all__ = [
+    "FITTED_WEIGHTS",
     "SCORE_FEATURES",
     "SWEEP_NEVER",
+    "SWEEP_WEIGHTS",
     "ClosingSweep",
     "GraspCandidate",
     "GraspConfig",
@@ -479,9 +501,12 @@ class GraspConfig:
             thumb up, as Eq. 5.2 orients the start).
         aim_fractions: aim heights as fractions of the object's height.
         surface_offset: the goal lies this far (m) before the hull along the approach axis.
-        standoffs: further distances (m) from the object along the approach axis, each a
-            candidate: standing off lifts the closing hand off the table (a low object) and
-            moves the object out from the palm towards where the thumb meets the fingers.
+        standoffs: further distances (m) from the object along the approach axis: standing
+            off lifts the closing hand off the table (a low object) and moves the object out
+            from the palm towards where the thumb meets the fingers.
+        standoff_mode: ``fallback``: a pose stands off farther only when its hand comes too
+            close to the object or the table at a nearer standoff (the first is kept);
+            ``all``: every standoff is a candidate.
         lateral_shifts: distances (m) the hand is moved across the approach axis away from
             the thumb's side, each a candidate: the object then sits nearer the thumb, where
             the closing thumb and fingers meet (the Mia's meet about 4 cm to the thumb's side
@@ -511,8 +536,9 @@ class GraspConfig:
     rolls: tuple[float, ...] = (0.0, math.pi / 2, -math.pi / 2, math.pi)
     aim_fractions: tuple[float, ...] = (0.4, 0.55, 0.75)
     surface_offset: float = 0.005
-    standoffs: tuple[float, ...] = (0.0, 0.015, 0.03, 0.045)
-    lateral_shifts: tuple[float, ...] = (0.0, 0.02, 0.04)
+    standoffs: tuple[float, ...] = (0.0, 0.015, 0.03)
+    standoff_mode: str = "fallback"
+    lateral_shifts: tuple[float, ...] = (0.0,)
     min_object_clearance: float = 0.001
     min_table_clearance: float = 0.005
     finger_clearance_cap: float = 0.02
@@ -523,12 +549,25 @@ class GraspConfig:
     path_points: int = 160
     max_resamples: int = 30
 
+    @classmethod
+    def with_closing_sweep(cls) -> GraspConfig:
+        """The candidate set of ``approach="v2_sweep"``: every standoff (0-4.5 cm) and three
+        lateral shifts (0-4 cm) for every roll, scored with :data:`SWEEP_WEIGHTS` (the
+        closing sweep's features among them)."""
+        return cls(
+            standoffs=(0.0, 0.015, 0.03, 0.045),
+            standoff_mode="all",
+            lateral_shifts=(0.0, 0.02, 0.04),
+            weights=SWEEP_WEIGHTS,
+        )
+
     def synthesis_key(self) -> tuple[Any, ...]:
         """The fields the candidates' poses and features depend on (not the score's weights,
         nor how a reach is sampled): what a cache of candidates is keyed by."""
         return (
             self.azimuths, self.elevations, self.rolls, self.aim_fractions,
-            self.surface_offset, self.standoffs, self.lateral_shifts, self.min_object_clearance,
+            self.surface_offset, self.standoffs, self.standoff_mode, self.lateral_shifts,
+            self.min_object_clearance,
             self.min_table_clearance, self.finger_clearance_cap, self.path_points,
         )  # fmt: skip
 
@@ -557,6 +596,7 @@ class GraspConfig:
             raise ConfigError("standoffs must hold at least one value; got none")
         for v in self.standoffs:
             check_range("standoff", v, 0.0, 0.1, unit="m")
+        check_choice("standoff_mode", self.standoff_mode, ("fallback", "all"))
         object.__setattr__(self, "lateral_shifts", tuple(float(v) for v in self.lateral_shifts))
         if not self.lateral_shifts:
             raise ConfigError("lateral_shifts must hold at least one value; got none")
@@ -743,6 +783,8 @@ def synthesize_grasps(
                             if c.features["feasible"]:
                                 out.append(c)
                                 feasible_rolls.add(roll)
+                                if cfg.standoff_mode == "fallback":
+                                    break
                             elif keep and roll not in feasible_rolls:
                                 rejected.append(c)
     if not out and not rejected:

@@ -245,8 +245,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
     ``n_points`` (512), ``n_imagined`` (96), ``memory_frames`` (8), ``wrist_correction``,
     ``action_noise`` and ``obs_noise`` (fractions of the range, Gaussian sigma), ``reward``,
     ``success``, ``sparse_reward``, ``randomization``, ``trajectory``, ``approach``
-    (``v2``: grasp synthesis, :mod:`~prosthesis_grasp.envs.approach_v2`; ``seed004``: the
-    report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
+    (``v2``: grasp synthesis, :mod:`~prosthesis_grasp.envs.approach_v2`; ``v2_sweep``: its
+    larger candidate set; ``seed004``: the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
     (``rigid``; ``human``: a human arm's endpoint impedance, or an
     :class:`~prosthesis_grasp.envs.scene.ArmImpedance`), ``emg``
     (``None``/``"simulated"``), ``autonomy`` (``autonomous``/``confirm``), ``preshape_limit``
@@ -260,8 +260,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
       the object); ``seed004`` gives v0's goal poses for the same seed and object. Contact
       physics: object-table friction 0.4 from explicit contact pairs (v0: the object's own,
       by MuJoCo's maximum rule), randomised with the object's friction; ``arm=`` makes the
-      simulated arm compliant. The catalog holds 108 objects (v0: 36). v2's candidates range
-      over standoffs and lateral shifts too, and their score weighs the closing sweep (where
+      simulated arm compliant. The catalog holds 108 objects (v0: 36). ``v2_sweep``: v2's
+      candidates at every standoff and lateral shift, scored with the closing sweep (where
       the thumb and the fingers first meet the object).
     """
 

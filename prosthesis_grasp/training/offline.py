@@ -633,18 +633,9 @@ def train_offline(
     except BaseException:
         fresh.discard()
         raise
-    n_eval = config.eval_episodes if eval_episodes is None else eval_episodes
-    if n_eval > 0:
-        from prosthesis_grasp.training.evaluation import evaluate
-        from prosthesis_grasp.training.train import _eval_objects
+    from prosthesis_grasp.training.train import evaluate_run
 
-        evaluate(
-            run_dir / "eval" / "seen",
-            policy=run_dir,
-            split="seen",
-            episodes=n_eval,
-            seeds=config.eval_seeds,
-            base_seed=seed,
-            objects=_eval_objects(n_eval),
-        )
+    evaluate_run(
+        run_dir, config, seed, config.eval_episodes if eval_episodes is None else eval_episodes
+    )
     return OfflineResult(run_dir=run_dir, figures=figures)

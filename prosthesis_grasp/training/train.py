@@ -48,7 +48,7 @@ from prosthesis_grasp.training.config import TrainConfig, load_config
 from prosthesis_grasp.training.provenance import git_info, library_versions
 from prosthesis_grasp.training.vec import env_factories, make_vec_env
 
-__all__ = ["RUN_FILES", "TrainResult", "build_model", "new_run_dir", "train", "write_contract"]
+__all__ = ["RUN_FILES", "TrainResult", "build_model", "evaluate_run", "new_run_dir", "train", "write_contract"]
 
 logger = logging.getLogger(__name__)
 
@@ -465,21 +465,36 @@ def _train_run(
     if any((run_dir / "monitor").glob("*.monitor.csv")):
         plot_learning_curve(run_dir / "monitor", run_dir / "learning_curve.png")
     n_eval = config.eval_episodes if eval_episodes is None else eval_episodes
-    if n_eval > 0:
-        from prosthesis_grasp.training.evaluation import evaluate
-
-        evaluate(
-            run_dir / "eval" / "seen",
-            policy=run_dir,
-            split="seen",
-            episodes=n_eval,
-            seeds=config.eval_seeds,
-            base_seed=seed,
-            objects=_eval_objects(n_eval),
-            workers=ray_workers or 1,
-            ray_address=ray_address,
-        )
+    evaluate_run(run_dir, config, seed, n_eval, workers=ray_workers or 1, ray_address=ray_address)
     return TrainResult(run_dir=run_dir, timesteps=done, wall_time_s=wall)
+
+
+def evaluate_run(
+    run_dir: Path,
+    config: TrainConfig,
+    seed: int,
+    episodes: int,
+    *,
+    workers: int = 1,
+    ray_address: str | None = None,
+) -> None:
+    """A finished run's own check: ``episodes`` seen episodes (none when 0) into
+    ``run_dir/eval/seen`` (:func:`_eval_objects` picks the objects of a short check)."""
+    if episodes <= 0:
+        return
+    from prosthesis_grasp.training.evaluation import evaluate
+
+    evaluate(
+        run_dir / "eval" / "seen",
+        policy=run_dir,
+        split="seen",
+        episodes=episodes,
+        seeds=config.eval_seeds,
+        base_seed=seed,
+        objects=_eval_objects(episodes),
+        workers=workers,
+        ray_address=ray_address,
+    )
 
 
 def _training_envs(

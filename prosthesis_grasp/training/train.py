@@ -48,7 +48,15 @@ from prosthesis_grasp.training.config import TrainConfig, load_config
 from prosthesis_grasp.training.provenance import git_info, library_versions
 from prosthesis_grasp.training.vec import env_factories, make_vec_env
 
-__all__ = ["RUN_FILES", "TrainResult", "build_model", "evaluate_run", "new_run_dir", "train", "write_contract"]
+__all__ = [
+    "RUN_FILES",
+    "TrainResult",
+    "build_model",
+    "evaluate_run",
+    "new_run_dir",
+    "train",
+    "write_contract",
+]
 
 logger = logging.getLogger(__name__)
 

@@ -242,15 +242,15 @@ def test_bad_offline_blocks_are_config_errors() -> None:
     with pytest.raises(ConfigError) as info:
         load_config("mia_grasp", overrides={"dataset": "demos"})
     assert str(info.value) == (
-        "dataset belongs to an offline learner (algo: bc or act); got it with algo: ppo "
-        "(dataset='demos')"
+        "dataset belongs to algo sac, bc or act; got it with algo: ppo (dataset='demos')"
     )
     with pytest.raises(UnknownNameError, match="algo"):
-        load_config("offline_bc", overrides={"algo": "sac"})
+        load_config("offline_bc", overrides={"algo": "td3"})
 
 
 def test_ppo_entry_points_refuse_offline_configs(demos: Path, tmp_path: Path) -> None:
-    with pytest.raises(ConfigError, match=re.escape("train() runs PPO; the config's algo is 'bc'")):
+    message = "train() runs PPO and SAC; the config's algo is 'bc'"
+    with pytest.raises(ConfigError, match=re.escape(message)):
         train(_config("offline_bc", BC_BLOCK), 100, 0, tmp_path / "r")
     code = main(["train", "--config", "offline_bc", "--dataset", str(demos), "--timesteps", "9"])
     assert code == 2

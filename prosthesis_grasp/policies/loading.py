@@ -1,4 +1,5 @@
-"""Loading trained PPO policies (run directories, checkpoints, the shipped policy) for inference.
+"""Loading trained PPO and SAC policies (run directories, checkpoints, the shipped policy) for
+inference.
 
 A run directory of an offline learner (behaviour cloning, ACT: ``training/offline.py``) holds
 ``policy.pt`` in place of ``model.zip``; :func:`load_policy` loads it the same way, as a
@@ -73,10 +74,10 @@ class PolicyNotFoundError(ProsthesisGraspError, FileNotFoundError):
 
 
 class LoadedPolicy:
-    """A trained PPO model with its observation normalisation, used like an SB3 model.
+    """A trained PPO or SAC model with its observation normalisation, used like an SB3 model.
 
     Attributes:
-        model: the ``stable_baselines3.PPO`` model (on CPU).
+        model: the ``stable_baselines3.PPO`` (or ``SAC``) model (on CPU).
         normalizer: the ``VecNormalize`` statistics (``None`` if the run used none); only its
             observation statistics are applied.
         config_file: the run's ``config.yaml`` (``None`` when there is none).
@@ -309,17 +310,35 @@ def _resolve(path: Path) -> tuple[Path, Path, Path | None, Path]:
     )
 
 
-def _load_model(model_file: Path) -> Any:
-    from stable_baselines3 import PPO
+def _algorithm(model_file: Path) -> str:
+    """``SAC`` when ``model_file`` is an SB3 zip whose saved policy class is SAC's (a run of
+    ``algo: sac``, ``training/sac.py``), else ``PPO`` (whose loader reports any other file)."""
+    import json
+    import zipfile
 
     try:
-        return PPO.load(model_file, device="cpu")
+        with zipfile.ZipFile(model_file) as archive:
+            data = json.loads(archive.read("data"))
+        module = str(data["policy_class"]["__module__"])
+    except Exception:
+        return "PPO"
+    return "SAC" if module.startswith("stable_baselines3.sac.") else "PPO"
+
+
+def _load_model(model_file: Path) -> Any:
+    import stable_baselines3
+
+    name = _algorithm(model_file)
+    try:
+        # A SAC run's model is training.sac's subclass; SB3's SAC loads it for inference (the
+        # subclass adds only a training loss).
+        return getattr(stable_baselines3, name).load(model_file, device="cpu")
     except Exception as exc:
         # SB3's loader fails in many ways on a file it did not write (AssertionError for a zip
         # without its "data" entry, ValueError for a non-zip, KeyError, pickle errors): each
         # means the same thing here.
         raise ModelError(
-            f"cannot load {str(model_file)!r} as a stable-baselines3 PPO model "
+            f"cannot load {str(model_file)!r} as a stable-baselines3 {name} model "
             f"({type(exc).__name__}: {exc}); expected a model .zip written by PPO.save (the "
             f"{MODEL_FILE} or checkpoints/rl_model_<N>_steps.zip of `prosthesis-grasp train`)"
         ) from exc

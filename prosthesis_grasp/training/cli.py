@@ -80,15 +80,18 @@ def _train(args: argparse.Namespace) -> int:
             "its envs with --n-envs and --vec-env"
         )
     config = load_config(args.config, env_id=args.env, overrides=overrides)
-    if config.algo != "ppo":
+    if config.algo not in ("ppo", "sac"):
         return _train_offline(args, config)
-    if args.dataset is not None:
+    if args.dataset is not None and config.algo == "ppo":
         raise ConfigError(
-            f"--dataset {args.dataset} is an offline learner's (algo: bc or act); config "
-            f"{args.config!r} trains PPO (algo: ppo)"
+            f"--dataset {args.dataset} is for SAC's behaviour-cloning term or an offline "
+            f"learner (algo: sac, bc or act); config {args.config!r} trains PPO (algo: ppo)"
         )
     if args.timesteps is None:
-        raise ConfigError("--timesteps (total env steps) is required to train PPO (algo: ppo)")
+        name = config.algo.upper()
+        raise ConfigError(
+            f"--timesteps (total env steps) is required to train {name} (algo: {config.algo})"
+        )
     with _log_progress(args.verbose):
         result = train(
             config,
@@ -102,6 +105,7 @@ def _train(args: argparse.Namespace) -> int:
             argv=list(sys.argv),
             ray_address=args.ray,
             workers=args.workers,
+            dataset=args.dataset,
         )
     print(
         f"trained {result.timesteps} steps in {result.wall_time_s:.1f} s; run directory "
@@ -287,24 +291,29 @@ def _add_agent_options(
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``train``, ``eval`` and ``robustness``."""
     train = subparsers.add_parser(
-        "train", help="train PPO on fused point clouds, or BC / ACT on a recorded dataset"
+        "train",
+        help="train PPO or SAC (+BC) on fused point clouds, or BC / ACT on a recorded dataset",
     )
     train.add_argument(
         "--config",
         default="mia_grasp",
-        help="YAML config path or shipped name (mia_grasp; offline_bc, offline_act)",
+        help="YAML config path or shipped name (mia_grasp, sac; offline_bc, offline_act)",
     )
     train.add_argument("--env", default=None, help="env id block of the config (if several)")
     train.add_argument(
-        "--timesteps", type=int, default=None, help="total env steps (PPO; required there)"
+        "--timesteps",
+        type=int,
+        default=None,
+        help="total env steps (PPO, SAC; required there)",
     )
     train.add_argument(
         "--dataset",
         type=Path,
         default=None,
-        help="recorded dataset (`record --out`) of an offline config (algo: bc or act)",
+        help="recorded dataset (`record --out`) of an offline config (algo: bc or act) or of "
+        "SAC's behaviour-cloning term (algo: sac)",
     )
-    train.add_argument("--seed", type=int, default=0, help="seed of PPO, torch and the envs")
+    train.add_argument("--seed", type=int, default=0, help="seed of PPO / SAC, torch and the envs")
     train.add_argument("--n-envs", type=int, default=None, help="parallel envs (config default)")
     train.add_argument(
         "--vec-env", choices=("dummy", "subproc"), default=None, help="vectorised env kind"

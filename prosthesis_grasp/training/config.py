@@ -58,9 +58,17 @@ DEFAULT_ENV_ID = "prosthesis_grasp/MiaGrasp-v1"
 #: Vectorised env kinds: ``dummy`` steps the envs in turn in this process, ``subproc`` runs one
 #: process per env.
 VEC_ENVS = ("dummy", "subproc")
-#: Learners a config may name (``algo``): PPO online, behaviour cloning and ACT-style action
-#: chunking offline from a recorded dataset (``training/offline.py``).
-ALGOS = ("ppo", "bc", "act")
+#: Learners a config may name (``algo``): PPO and SAC online (SAC optionally with a
+#: behaviour-cloning term on a recorded dataset, ``training/sac.py``), behaviour cloning and
+#: ACT-style action chunking offline from a recorded dataset (``training/offline.py``).
+ALGOS = ("ppo", "sac", "bc", "act")
+#: The config blocks and fields that belong to some learners only, and which.
+_ALGO_FIELDS = {
+    "dataset": ("sac", "bc", "act"),
+    "offline": ("bc", "act"),
+    "sac": ("sac",),
+    "bc": ("sac",),
+}
 #: Keyword arguments ``gymnasium.make`` takes itself, besides the env constructor's.
 MAKE_KEYWORDS = ("max_episode_steps", "disable_env_checker")
 
@@ -110,6 +118,11 @@ def _where(loc: Sequence[int | str]) -> str:
 def _a(noun: str) -> str:
     """``noun`` with its indefinite article (``an int``, ``a str``)."""
     return f"{'an' if noun[:1].lower() in 'aeiou' else 'a'} {noun}"
+
+
+def _either(names: Sequence[str]) -> str:
+    """``a``, ``a or b``, ``a, b or c``."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
 
 
 def _int_tuple(name: str, values: tuple[int, ...]) -> tuple[int, ...]:
@@ -224,17 +237,25 @@ class TrainConfig:
             envs, the baseline labels the states it visits, the policy is refitted on all
             labels (0: behaviour cloning only).
         warm_start_dagger_steps: env steps (summed over envs) of each DAgger round.
-        algo: the learner: ``ppo`` (online, the fields above), or ``bc`` / ``act`` (offline
-            from ``dataset``, with the hyperparameters of ``offline``; of the fields above they
+        algo: the learner: ``ppo`` (online, the fields above), ``sac`` (online, with the
+            hyperparameters of ``sac`` and ``bc``; of the fields above it uses the env's,
+            ``n_envs``, ``vec_env``, the normalisation's, ``learning_rate``, ``batch_size``,
+            ``gamma``, ``point_hidden``, ``state_hidden``, ``checkpoint_freq``,
+            ``torch_threads`` and the evaluation's), or ``bc`` / ``act`` (offline from
+            ``dataset``, with the hyperparameters of ``offline``; of the fields above they
             use ``env_id``, ``env_kwargs``, ``point_hidden``, ``state_hidden``,
             ``learning_rate``, ``batch_size``, ``max_grad_norm``, ``torch_threads``,
             ``eval_episodes`` and ``eval_seeds``).
-        dataset: the recorded dataset an offline learner trains on (the folder
-            ``prosthesis-grasp record --out`` wrote); ``train --dataset`` sets it. Only with
-            ``bc`` / ``act``.
+        dataset: the recorded dataset an offline learner trains on, or SAC's behaviour-cloning
+            term imitates (the folder ``prosthesis-grasp record --out`` wrote); ``train
+            --dataset`` sets it. Only with ``sac``, ``bc`` / ``act``.
         offline: the offline learner's own hyperparameters
             (:class:`~prosthesis_grasp.training.offline.OfflineConfig`'s fields); only with
             ``bc`` / ``act``.
+        sac: SAC's own hyperparameters (:class:`~prosthesis_grasp.training.sac.SacConfig`'s
+            fields); only with ``sac``.
+        bc: SAC's behaviour-cloning term (:class:`~prosthesis_grasp.training.sac.BcConfig`'s
+            fields); only with ``sac``.
 
     Raises:
         ConfigError: a value of the wrong type (the message names the key, the value and the
@@ -281,6 +302,8 @@ class TrainConfig:
     algo: str = "ppo"
     dataset: str | None = None
     offline: Mapping[str, Any] = field(default_factory=dict)
+    sac: Mapping[str, Any] = field(default_factory=dict)
+    bc: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for name, value in _check_types(self).items():
@@ -288,7 +311,8 @@ class TrainConfig:
         if not self.env_id:
             raise ConfigError(f"env_id must be a non-empty string; got {self.env_id!r}")
         object.__setattr__(self, "env_kwargs", dict(self.env_kwargs))
-        object.__setattr__(self, "offline", dict(self.offline))
+        for name in ("offline", "sac", "bc"):
+            object.__setattr__(self, name, dict(getattr(self, name)))
         self._check_algo()
         object.__setattr__(self, "env_variants", tuple(dict(v) for v in self.env_variants))
         _positive_int("n_envs", self.n_envs)
@@ -305,7 +329,7 @@ class TrainConfig:
         rollout = self.n_steps * self.n_envs
         if rollout < 2:
             raise ConfigError(f"n_steps * n_envs must be at least 2; got {rollout}")
-        if self.batch_size > rollout:
+        if self.algo == "ppo" and self.batch_size > rollout:
             raise ConfigError(
                 f"batch_size must be at most n_steps * n_envs = {rollout}; got {self.batch_size}"
             )
@@ -335,6 +359,12 @@ class TrainConfig:
                 f"rounds; got {self.warm_start_dagger_steps}"
             )
         if self.warm_start_baseline is not None:
+            if self.algo != "ppo":
+                raise ConfigError(
+                    f"warm_start_baseline ({self.warm_start_baseline!r}) is PPO's warm start; "
+                    f"algo {self.algo} has none (SAC imitates a recorded dataset through its bc "
+                    "block and --dataset): set warm_start_baseline: null"
+                )
             check_choice(
                 "warm-start baseline", self.warm_start_baseline, ("rule_based", "close_at_goal")
             )
@@ -348,20 +378,31 @@ class TrainConfig:
             check_env_kwargs(self.env_id, variant, f"env_variants[{i}]")
 
     def _check_algo(self) -> None:
-        """The learner's name, and its dataset and offline block (offline learners only)."""
+        """The learner's name, and the fields and blocks that belong to some learners only
+        (dataset, offline, sac, bc)."""
         check_choice("algo", self.algo, ALGOS)
-        if self.algo == "ppo":
-            given = [name for name in ("dataset", "offline") if getattr(self, name)]
-            if given:
-                values = ", ".join(f"{n}={getattr(self, n)!r}" for n in given)
-                verb, them = ("belongs", "it") if len(given) == 1 else ("belong", "them")
-                raise ConfigError(
-                    f"{' and '.join(given)} {verb} to an offline learner (algo: bc or act); "
-                    f"got {them} with algo: ppo ({values})"
-                )
-            return
+        foreign = [
+            name
+            for name, algos in _ALGO_FIELDS.items()
+            if getattr(self, name) and self.algo not in algos
+        ]
+        if foreign:
+            owners = [_either(_ALGO_FIELDS[name]) for name in foreign]
+            parts = [
+                f"{name} belongs to algo {who}" for name, who in zip(foreign, owners, strict=True)
+            ]
+            values = ", ".join(f"{n}={getattr(self, n)!r}" for n in foreign)
+            them = "it" if len(foreign) == 1 else "them"
+            raise ConfigError(f"{'; '.join(parts)}; got {them} with algo: {self.algo} ({values})")
         if self.dataset is not None and not self.dataset:
             raise ConfigError("dataset must be a folder path or null; got an empty string")
+        if self.algo == "ppo":
+            return
+        if self.algo == "sac":
+            from prosthesis_grasp.training.sac import check_blocks
+
+            check_blocks(self)
+            return
         # The offline block is checked by its own dataclass (strict types, ranges), here so
         # that a bad block fails when the config is made, before anything is written.
         from prosthesis_grasp.training.offline import OfflineConfig

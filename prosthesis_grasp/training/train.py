@@ -1,4 +1,7 @@
-"""PPO training runs with the PointNet extractor: run directories, checkpoints, resuming.
+"""PPO and SAC training runs with the PointNet extractor: run directories, checkpoints, resuming.
+
+SAC's learner and its behaviour-cloning term are in :mod:`~prosthesis_grasp.training.sac`; the
+run directory, checkpoints and resuming are this module's, the same for both.
 
 A run directory holds::
 
@@ -6,9 +9,11 @@ A run directory holds::
     contract.json      the policy's observation contract (``envs.contract``): what it observes
     args.json          the step budget, seed, vectorisation, command line, library versions
     git.json           the commit of the code (and whether tracked files differed from it)
-    model.zip          the final PPO model
+    model.zip          the final PPO (or SAC) model
     vecnormalize.pkl   the observation / reward normalisation statistics (when used)
-    checkpoints/       rl_model_<N>_steps.zip (+ rl_model_vecnormalize_<N>_steps.pkl)
+    checkpoints/       rl_model_<N>_steps.zip (+ rl_model_vecnormalize_<N>_steps.pkl; SAC with
+                       sac.save_replay_buffer: rl_model_replay_buffer_<N>_steps.pkl of the
+                       latest checkpoint)
     monitor/           <i>.monitor.csv episode logs of each env (return, length, outcome)
     tb/                TensorBoard logs
     learning_curve.png episode return and success rate against env steps
@@ -257,8 +262,10 @@ def train(
     argv: list[str] | None = None,
     ray_address: str | None = None,
     workers: int | None = None,
+    dataset: str | Path | None = None,
 ) -> TrainResult:
-    """Train PPO for ``timesteps`` env steps in total and fill a run directory.
+    """Train PPO (or SAC, ``algo: sac``) for ``timesteps`` env steps in total and fill a run
+    directory.
 
     With ``ray_address`` the rollout envs run as Ray actors on that cluster
     (:class:`~prosthesis_grasp.training.cluster.RayVecEnv`, in place of the config's
@@ -284,6 +291,8 @@ def train(
             ``ray://HOST:PORT``); ``None`` runs them here.
         workers: Ray actors holding the ``n_envs`` envs (default: the cluster's CPUs, at most
             ``n_envs``); only with ``ray_address``.
+        dataset: SAC only: the recorded dataset of the behaviour-cloning term (default
+            ``config.dataset``; recorded in the run's config as an absolute path).
 
     Raises:
         ConfigError: bad step count, an ``out`` that is a file or a non-empty folder, a config
@@ -293,12 +302,19 @@ def train(
         MissingExtraError: ``ray_address`` without Ray installed.
         ClusterError: the Ray cluster cannot be reached, lacks the CPUs or lost a worker.
     """
-    if config.algo != "ppo":
+    if config.algo not in ("ppo", "sac"):
         raise ConfigError(
-            f"train() runs PPO; the config's algo is {config.algo!r}, an offline learner: "
-            "train it with prosthesis_grasp.training.offline.train_offline (the same "
+            f"train() runs PPO and SAC; the config's algo is {config.algo!r}, an offline "
+            "learner: train it with prosthesis_grasp.training.offline.train_offline (the same "
             "`prosthesis-grasp train --config ... --dataset DIR` command)"
         )
+    if dataset is not None:
+        if config.algo != "sac":
+            raise ConfigError(
+                f"dataset {str(dataset)!r} is for SAC's behaviour-cloning term (algo: sac); "
+                f"the config's algo is {config.algo!r}"
+            )
+        config = config.replace(dataset=str(Path(dataset).resolve()))
     if isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1:
         raise ConfigError(f"timesteps must be a positive integer; got {timesteps!r}")
     if ray_address is None:
@@ -357,6 +373,10 @@ def _train_run(
     from stable_baselines3.common.callbacks import CheckpointCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
+    sac: Any = None
+    if config.algo == "sac":
+        import prosthesis_grasp.training.sac as sac
+
     checkpoint = norm_checkpoint = None
     fresh: _FreshRunDir | None = None
     if resume is not None:
@@ -411,7 +431,9 @@ def _train_run(
                         clip_obs=config.clip_obs,
                         gamma=config.gamma,
                     )
-            if checkpoint is not None:
+            if sac is not None:
+                model, args["sac"] = sac.prepare_model(config, venv, seed, run_dir, checkpoint)
+            elif checkpoint is not None:
                 model = PPO.load(
                     checkpoint, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb")
                 )
@@ -425,11 +447,16 @@ def _train_run(
                     f"the checkpoint {checkpoint} already holds {model.num_timesteps} steps; "
                     f"give --timesteps above that (got {timesteps})"
                 )
-            callback = CheckpointCallback(
-                save_freq=max(config.checkpoint_freq // config.n_envs, 1),
-                save_path=str(run_dir / "checkpoints"),
-                name_prefix="rl_model",
-                save_vecnormalize=config.normalize,
+            checkpoints: dict[str, Any] = {
+                "save_freq": max(config.checkpoint_freq // config.n_envs, 1),
+                "save_path": str(run_dir / "checkpoints"),
+                "name_prefix": "rl_model",
+                "save_vecnormalize": config.normalize,
+            }
+            callback = (
+                CheckpointCallback(**checkpoints)
+                if sac is None
+                else sac.checkpoint_callback(config, checkpoints)
             )
             # Provenance is written once the run can start: a resume that fails to start
             # leaves the run directory as it was.
@@ -442,7 +469,7 @@ def _train_run(
                 total_timesteps=remaining,
                 callback=callback,
                 progress_bar=progress_bar,
-                tb_log_name="PPO",
+                tb_log_name=config.algo.upper(),
                 reset_num_timesteps=checkpoint is None,
             )
             wall = time.perf_counter() - start
@@ -466,6 +493,8 @@ def _train_run(
             "wall_time_s": previous_wall + wall,
             "steps_per_s_this_call": (done - (timesteps - remaining)) / wall if wall else None,
             "seed": seed,
+            "algo": config.algo,
+            **({} if sac is None else sac.train_figures(model)),
         },
     )
     from prosthesis_grasp.training.report import plot_learning_curve

@@ -11,7 +11,7 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from prosthesis_grasp.envs.scene import GEOM_CODES, CompiledScene
+from prosthesis_grasp.envs.scene import FIRST_FINGER_CODE, GEOM_CODES, CompiledScene
 
 __all__ = ["ContactReader", "Contacts"]
 
@@ -24,12 +24,14 @@ class Contacts(NamedTuple):
         palm: whether the palm touches the object.
         grasp: the thumb and at least one other finger group touch the object.
         table_force: the largest normal force (N) of a hand-table contact (0 without one).
+        giver: whether the hand (palm or a finger) touches the giver's hand (handover task).
     """
 
     groups: set[str]
     palm: bool
     grasp: bool
     table_force: float
+    giver: bool = False
 
 
 class ContactReader:
@@ -53,6 +55,8 @@ class ContactReader:
         touching: set[int] = set()
         table_force = 0.0
         obj, palm, table = GEOM_CODES["object"], GEOM_CODES["palm"], GEOM_CODES["table"]
+        giver, finger = GEOM_CODES["giver"], FIRST_FINGER_CODE
+        giver_touched = False
         if n:
             # One pass over the contacts in Python on the geoms' codes as a list: a step has a
             # few dozen contacts at most, where the 24 numpy calls of the vectorised version
@@ -67,10 +71,15 @@ class ContactReader:
                     other = c1 if c2 == obj else c2
                     if other >= palm and other != table and other != obj:
                         touching.add(other)
-                if (c1 == table and (c2 >= 4 or c2 == palm)) or (
-                    c2 == table and (c1 >= 4 or c1 == palm)
+                if (c1 == table and (c2 >= finger or c2 == palm)) or (
+                    c2 == table and (c1 >= finger or c1 == palm)
                 ):
                     hand_table.append(i)
+                elif (c1 == giver and (c2 == palm or c2 >= finger)) or (
+                    c2 == giver and (c1 == palm or c1 >= finger)
+                ):
+                    # The giver's palm against the hand (its object contacts are excluded).
+                    giver_touched = True
             if hand_table:
                 wrench = np.zeros(6)
                 for i in hand_table:
@@ -78,5 +87,9 @@ class ContactReader:
                     table_force = max(table_force, abs(wrench[0]))
         groups = {g for g, code in scene.group_codes.items() if code in touching}
         return Contacts(
-            groups, palm in touching, "thumb" in groups and len(groups) >= 2, table_force
+            groups,
+            palm in touching,
+            "thumb" in groups and len(groups) >= 2,
+            table_force,
+            giver_touched,
         )

@@ -6,6 +6,8 @@ The environment composes its parts along one episode's data flow (``docs/DESIGN.
 - :mod:`~prosthesis_grasp.envs.approach`: the simulated user's approach (``approach=``), one
   trajectory per episode;
 - :mod:`~prosthesis_grasp.envs.gate`: the EMG trigger gating the finger motors;
+- :mod:`~prosthesis_grasp.envs.handover`: the giver's hand of the handover task
+  (``task="handover"``), which brings the object and lets go of it;
 - :mod:`~prosthesis_grasp.envs.contacts`: the contacts after each step;
 - :mod:`~prosthesis_grasp.envs.outcome`: rewards and the episode's outcome;
 - :mod:`~prosthesis_grasp.envs.observation`: the agent's observation;
@@ -41,6 +43,7 @@ from prosthesis_grasp.envs.approach import (
 from prosthesis_grasp.envs.contacts import ContactReader, Contacts
 from prosthesis_grasp.envs.contract import ObservationContract
 from prosthesis_grasp.envs.gate import TriggerGate
+from prosthesis_grasp.envs.handover import TASKS, Giver, HandoverConfig, handover_config
 from prosthesis_grasp.envs.observation import (
     ObservationBuilder,
     ObservationFrame,
@@ -49,7 +52,13 @@ from prosthesis_grasp.envs.observation import (
 )
 from prosthesis_grasp.envs.outcome import EpisodeJudge
 from prosthesis_grasp.envs.rewards import Outcome, RewardConfig, SuccessConfig
-from prosthesis_grasp.envs.scene import TABLE_HEIGHT, ArmImpedance, CompiledScene, build_scene
+from prosthesis_grasp.envs.scene import (
+    GIVER_GAP,
+    TABLE_HEIGHT,
+    ArmImpedance,
+    CompiledScene,
+    build_scene,
+)
 from prosthesis_grasp.envs.visibility import LastView, VisibilityProbe
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.hands import MotorModel, get_hand
@@ -192,6 +201,14 @@ class MiaGraspEnv(gym.Env, EzPickle):
     three quarters of their height, lower ones with the palm tilted 0.7 rad from facing down
     (the thumb's side up), so that the open thumb clears the table.
 
+    With ``task="handover"`` a giver's hand carries the object to an exchange pose 15-25 cm
+    above the table and holds it there; the approach is planned on that pose, the giver lets
+    go once the hand holds the object, and the outcome adds ``giver_contact`` (the hand touched
+    the giver's hand). ``handover="static"`` (the giver stops before the user starts) or
+    ``"dynamic"`` (both move at once; the exchange pose and time miss the user's prediction),
+    or a :class:`~prosthesis_grasp.envs.handover.HandoverConfig`
+    (:mod:`~prosthesis_grasp.envs.handover` has the model and its sources).
+
     ## Action Space
     ``Box(-1, 1, (3,))`` (``(6,)`` with ``wrist_correction``); values outside are clipped to
     it (with a warning, once per env), NaN or infinite values raise.
@@ -225,8 +242,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
     scale randomised, :class:`DomainRandomization`), trigger idle (engaged when no EMG is used).
 
     ## Episode End
-    Terminated on success, table collision, drop, instability, cancel, or at the end of the
-    trajectory plus 1 s of hold (outcome by :class:`~prosthesis_grasp.envs.rewards.Outcome`).
+    Terminated on success, table collision, drop, instability, cancel, a touch of the giver's
+    hand (handover task), or at the end of the trajectory plus 1 s of hold (outcome by
+    :class:`~prosthesis_grasp.envs.rewards.Outcome`; ``info["handover"]`` in the handover
+    task: mode, exchange height and error, the giver's times, whether and when it let go).
     ``info["outcome"]``, ``info["is_success"]``, ``info["time_to_grasp"]`` at the last step,
     and ``info["visible_fraction"]``: the visible fraction of the object's projected area in the
     wrist camera (:mod:`~prosthesis_grasp.envs.visibility`), pooled over the latest steps (up to
@@ -250,7 +269,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
     (``rigid``; ``human``: a human arm's endpoint impedance, or an
     :class:`~prosthesis_grasp.envs.scene.ArmImpedance`), ``emg``
     (``None``/``"simulated"``), ``autonomy`` (``autonomous``/``confirm``), ``preshape_limit``
-    (0.35), ``obs_images``, ``render_mode``.
+    (0.35), ``obs_images``, ``render_mode``, ``task`` (``grasp``; ``handover``: a giver brings
+    the object), ``handover`` (``static``/``dynamic`` or a
+    :class:`~prosthesis_grasp.envs.handover.HandoverConfig`; handover task only).
 
     ## Version History
     - v0: first release.
@@ -262,7 +283,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
       by MuJoCo's maximum rule), randomised with the object's friction; ``arm=`` makes the
       simulated arm compliant. The catalog holds 108 objects (v0: 36). ``v2_sweep``: v2's
       candidates at every standoff and lateral shift, scored with the closing sweep (where
-      the thumb and the fingers first meet the object).
+      the thumb and the fingers first meet the object). ``task="handover"``: a giver's hand
+      brings the object (outcome ``giver_contact``); the grasp task is unchanged.
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its
@@ -301,6 +323,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
         obs_images: bool = False,
         render_mode: str | None = None,
         catalog: Catalog | None = None,
+        task: str = "grasp",
+        handover: HandoverConfig | str | None = None,
     ) -> None:
         EzPickle.__init__(
             self,
@@ -330,6 +354,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
             obs_images,
             render_mode,
             catalog,
+            task,
+            handover,
         )
         if render_mode is not None:
             check_choice("render mode", render_mode, self.metadata["render_modes"])
@@ -337,6 +363,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
         check_range("control rate", control_hz, 5.0, 100.0, unit="Hz")
         check_range("action noise", action_noise, 0.0, 1.0)
         check_range("observation noise", obs_noise, 0.0, 1.0)
+        check_choice("task", task, TASKS)
+        if task != "handover" and handover is not None:
+            raise ConfigError(
+                f"handover={handover!r} configures the handover task; give task='handover' "
+                f"with it (task is {task!r})"
+            )
         self.render_mode = render_mode
         self.metadata = {**type(self).metadata, "render_fps": float(control_hz)}
         self.spec_hand = get_hand(hand)
@@ -356,6 +388,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.preshape_limit = preshape_limit
         self.obs_images = obs_images
         self.control_dt = 1.0 / control_hz
+        #: ``grasp`` (the object on the table) or ``handover`` (a giver brings it).
+        self.task = task
+        #: The giver's hand of the handover task (``None`` in the grasp task).
+        self.giver = (
+            Giver(handover_config(handover), self.control_dt) if task == "handover" else None
+        )
         #: The simulated user's approach (:mod:`~prosthesis_grasp.envs.approach`).
         self.approach = make_approach(approach, trajectory, control_hz)
         #: The simulated arm's endpoint impedance (``None``: the stiff weld).
@@ -417,6 +455,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._substep_views: tuple[NDArray[np.float64], ...] = ()
         self._last_obs: dict[str, NDArray] | None = None
         self._approach_info: dict[str, Any] = {}
+        # Handover task: control steps the user waits before the approach (static mode), and a
+        # view of the giver's mocap position row (set at each reset).
+        self._user_delay_steps = 0
+        self._giver_view: NDArray[np.float64] = np.zeros(3)
         # The object's last view per (object, scale) (visibility.py), made at the first reset
         # on that scene; the episode's visible fraction, the step it was measured at and the
         # grasp's trigger time (s; NaN: not yet or never).
@@ -454,7 +496,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
             obj: ObjectSpec = self.catalog.get(name)
             if scale != 1.0:
                 obj = obj.with_scale(scale)
-            compiled = build_scene(self.spec_hand, obj, self.camera_spec, arm=self.arm)
+            compiled = build_scene(
+                self.spec_hand,
+                obj,
+                self.camera_spec,
+                arm=self.arm,
+                giver=None if self.giver is None else self.giver.config.hold,
+            )
             pipeline = PerceptionPipeline(
                 compiled.model,
                 compiled.camera,
@@ -587,9 +635,14 @@ class MiaGraspEnv(gym.Env, EzPickle):
             )
         xy = rng.uniform(-rand.position_jitter, rand.position_jitter, 2)
         yaw = rng.uniform(-np.pi, np.pi) if rand.yaw else 0.0
-        object_pose = Pose(
-            (xy[0], xy[1], TABLE_HEIGHT + 0.0005), (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
-        )
+        giver = self.giver
+        # The object's base rests on its support: the table top, or (handover task, where the
+        # pose is the exchange pose the user plans on) the giver's palm in mid-air.
+        base = TABLE_HEIGHT + 0.0005
+        if giver is not None:
+            base = TABLE_HEIGHT + float(rng.uniform(*giver.config.height))
+        object_pose = Pose((xy[0], xy[1], base), (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)))
+        support = TABLE_HEIGHT if giver is None else base - GIVER_GAP
         adr = scene.object_qpos
         data.qpos[adr : adr + 3] = object_pose.pos
         data.qpos[adr + 3 : adr + 7] = object_pose.quat
@@ -606,7 +659,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
                 object_spec=obj,
                 key=scene_key,
                 mesh=self._mesh_for(scene_key, obj),
-                table_height=TABLE_HEIGHT - object_pose.pos[2],
+                table_height=support - object_pose.pos[2],
                 control_rate=1.0 / self.control_dt,
             ),
             rng,
@@ -623,6 +676,19 @@ class MiaGraspEnv(gym.Env, EzPickle):
         )
         t_goal = float(traj.events["goal"])
         t_end = float(traj.events["end"]) + _END_HOLD_S
+        # The handover: the giver's path (from the far side of the exchange pose), the object on
+        # its palm at the start, and (static mode) the user's wait until the giver has stopped.
+        self._user_delay_steps = 0
+        if giver is not None:
+            handover = giver.sample(rng, object_pose, self._traj_pos[0], t_goal)
+            self._user_delay_steps = round(handover.user_delay / self.control_dt)
+            delay = self._user_delay_steps * self.control_dt
+            t_goal, t_end = t_goal + delay, t_end + delay
+            data.qpos[adr : adr + 3] = handover.start.pos
+            data.qpos[adr + 3 : adr + 7] = handover.start.quat
+            giver.reset(scene, data, handover)
+            self._giver_view = data.mocap_pos[scene.giver_mocap]
+            self._approach_info["handover"] = giver.info()
         hand = scene.hand_root_qpos
         data.qpos[hand : hand + 3] = self._traj_pos[0]
         data.qpos[hand + 3 : hand + 7] = self._traj_quat[0]
@@ -647,7 +713,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
         self._time = 0.0
         self._step_index = 0
-        self.judge.reset(scene, data, self.gate.trigger, t_goal, t_end)
+        if giver is None:
+            self.judge.reset(scene, data, self.gate.trigger, t_goal, t_end)
+        else:
+            assert giver.plan is not None
+            self.judge.reset(
+                scene, data, self.gate.trigger, t_goal, t_end, giver, giver.plan.exchange.pos
+            )
         self._last_obs = None
         self._baseline_warnings = self._warning_count()
         obs = self._observation(self.contacts.read(data))
@@ -738,9 +810,11 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.gate.drive(a[:n_motors], self.control_dt)
         c1 = self.motors.servo_targets()
 
-        # Mocap along the trajectory (with the optional wrist correction).
-        i0 = min(self._step_index, len(self._traj_pos) - 1)
-        i1 = min(self._step_index + 1, len(self._traj_pos) - 1)
+        # Mocap along the trajectory (with the optional wrist correction); in a static handover
+        # the hand holds its start pose until the giver has stopped.
+        last = len(self._traj_pos) - 1
+        i0 = min(max(self._step_index - self._user_delay_steps, 0), last)
+        i1 = min(max(self._step_index + 1 - self._user_delay_steps, 0), last)
         p0, p1 = self._traj_pos[i0], self._traj_pos[i1]
         q0, q1 = self._traj_quat[i0], self._traj_quat[i1]
         if self.wrist_correction:
@@ -756,11 +830,24 @@ class MiaGraspEnv(gym.Env, EzPickle):
         ctrl = c0 + fractions * (c1 - c0)
         mocap_pos, mocap_quat, data_ctrl = self._substep_views
         step = mujoco.mj_step
-        for k in range(n_sub):
-            mocap_pos[:] = positions[k]
-            mocap_quat[:] = quats[k]
-            data_ctrl[:] = ctrl[k]
-            step(model, data)
+        giver = self.giver
+        if giver is None:
+            for k in range(n_sub):
+                mocap_pos[:] = positions[k]
+                mocap_quat[:] = quats[k]
+                data_ctrl[:] = ctrl[k]
+                step(model, data)
+        else:
+            giver_pos, giver_mocap = (
+                giver.substep_positions(self._time, fractions),
+                self._giver_view,
+            )
+            for k in range(n_sub):
+                mocap_pos[:] = positions[k]
+                mocap_quat[:] = quats[k]
+                data_ctrl[:] = ctrl[k]
+                giver_mocap[:] = giver_pos[k]
+                step(model, data)
         self._time += n_sub * timestep
         self._step_index += 1
 
@@ -769,6 +856,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
             return reward, True, {"reward_terms": terms, **self._final_info(Outcome.UNSTABLE)}, None
         self.gate.advance(self.control_dt)
         contacts = self.contacts.read(data)
+        if giver is not None:
+            giver.update(contacts, self._time)
         reward, terms, outcome = self.judge.update(contacts, a, self._time)
         if not self._visibility_measured:
             self._track_visibility()
@@ -920,6 +1009,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
             "grasp_trigger_time": self._trigger_time,
             **self._approach_info,
         }
+        if self.giver is not None:
+            info["handover"] = self.giver.info()
         trigger = self.gate.trigger
         if trigger is not None:
             info["emg"] = trigger.summary()

@@ -10,6 +10,7 @@ reward terms of :class:`~prosthesis_grasp.envs.rewards.RewardConfig` and an
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -21,10 +22,25 @@ from prosthesis_grasp.envs.rewards import Outcome, RewardConfig, SuccessConfig
 from prosthesis_grasp.envs.scene import CompiledScene
 from prosthesis_grasp.hands import MotorModel
 
-__all__ = ["FAILURES", "EpisodeJudge"]
+__all__ = ["FAILURES", "EpisodeJudge", "HeldBy"]
 
 #: Outcomes that pay the failure penalty.
-FAILURES = (Outcome.TABLE_COLLISION, Outcome.PUSH, Outcome.DROP, Outcome.UNSTABLE)
+FAILURES = (
+    Outcome.TABLE_COLLISION,
+    Outcome.PUSH,
+    Outcome.DROP,
+    Outcome.UNSTABLE,
+    Outcome.GIVER_CONTACT,
+)
+
+
+class HeldBy(Protocol):
+    """What the judge asks of a giver's hand (:class:`~prosthesis_grasp.envs.handover.Giver`)."""
+
+    @property
+    def released(self) -> bool:
+        """Whether the giver has let go of the object."""
+        ...
 
 
 class EpisodeJudge:
@@ -80,6 +96,7 @@ class EpisodeJudge:
         self.hold_elapsed = 0.0
         self._near_goal_sent = False
         self._grasp_sent = False
+        self._giver: HeldBy | None = None
 
     def reset(
         self,
@@ -88,14 +105,26 @@ class EpisodeJudge:
         trigger: EmgTrigger | None,
         t_goal: float,
         t_end: float,
+        giver: HeldBy | None = None,
+        exchange: NDArray[np.float64] | None = None,
     ) -> None:
         """Start judging an episode on ``scene`` and ``data`` (the object at rest), whose hand
-        reaches the goal at ``t_goal`` and whose last step is at ``t_end`` (s)."""
+        reaches the goal at ``t_goal`` and whose last step is at ``t_end`` (s).
+
+        In the handover task, ``giver`` holds the object until it releases it, and the lift is
+        measured from the ``exchange`` position (m, world frame) rather than the resting pose;
+        a push is not judged (the giver holds the object), the object is held by the hand only
+        once released, and a drop is a fall below the exchange height after the release.
+        """
+        if (giver is None) != (exchange is None):
+            raise ValueError("EpisodeJudge.reset(): give both giver and exchange, or neither")
         self.reset_flags()
         self._scene, self._data, self._trigger = scene, data, trigger
         self.t_goal, self.t_end = t_goal, t_end
-        self.rest_height = float(data.xpos[scene.object_body][2])
-        self.rest_xy = data.xpos[scene.object_body][:2].copy()
+        self._giver = giver
+        rest = data.xpos[scene.object_body] if exchange is None else exchange
+        self.rest_height = float(rest[2])
+        self.rest_xy = np.array(rest[:2], dtype=np.float64)
 
     def phase(self, time: float) -> float:
         """The approach phase at ``time`` (s): 0 at the start, 1 from the goal on."""
@@ -140,7 +169,9 @@ class EpisodeJudge:
             and self.closure() > sc.early_close_fraction
         ):
             self.closed_early = True
-        if not self.held and math.isnan(self.grasp_time):
+        giver = self._giver
+        released = giver is None or giver.released
+        if giver is None and not self.held and math.isnan(self.grasp_time):
             shift = object_pos[:2] - self.rest_xy
             displacement = np.sqrt(shift.dot(shift))  # np.linalg.norm of a vector
             up_z = data.xmat[body, 8]  # the object's z axis' world z
@@ -148,21 +179,25 @@ class EpisodeJudge:
             up_z = -1.0 if up_z < -1.0 else (1.0 if up_z > 1.0 else up_z)
             tilt = float(np.arccos(up_z))
             self.pushed |= displacement > sc.push_distance or tilt > sc.push_tilt
-        if grasp and height > 2 * sc.drop_height:
+        if grasp and (height > 2 * sc.drop_height if giver is None else released):
             self.held = True
-        if grasp and height >= sc.lift_height:
+        if grasp and released and height >= sc.lift_height:
             self.hold_elapsed += self.control_dt
         else:
             self.hold_elapsed = 0.0
+        # A handover's object is dropped when it falls below where it was taken.
+        drop_below = sc.drop_height if giver is None else -sc.drop_height
 
         outcome: Outcome | None = None
         if contacts.table_force > sc.table_force:
             outcome = Outcome.TABLE_COLLISION
+        elif contacts.giver:
+            outcome = Outcome.GIVER_CONTACT
         elif trigger is not None and trigger.cancelled:
             outcome = Outcome.CANCELLED
         elif self.hold_elapsed >= sc.hold_time - 1e-9:
             outcome = Outcome.SUCCESS
-        elif self.held and not any_contact and height < sc.drop_height:
+        elif self.held and not any_contact and height < drop_below:
             outcome = Outcome.DROP
         elif time >= self.t_end - 1e-9:
             outcome = self.end_outcome()

@@ -29,6 +29,8 @@ class Outcome(StrEnum):
     - ``timeout``: the episode ran out otherwise (touched, but never lifted and held).
     - ``unstable``: the simulation diverged (non-finite state or MuJoCo instability warning).
     - ``cancelled``: the user cancelled the grasp through the EMG trigger.
+    - ``giver_contact``: handover task: the hand touched the giver's hand
+      (:mod:`~prosthesis_grasp.envs.handover`).
     """
 
     SUCCESS = "success"
@@ -40,6 +42,7 @@ class Outcome(StrEnum):
     TIMEOUT = "timeout"
     UNSTABLE = "unstable"
     CANCELLED = "cancelled"
+    GIVER_CONTACT = "giver_contact"
 
 
 #: Every outcome name, in a fixed order for tables.

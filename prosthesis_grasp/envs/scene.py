@@ -21,7 +21,7 @@ Contact physics is chosen here rather than inherited from MuJoCo's combination r
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -39,7 +39,9 @@ from prosthesis_grasp.transforms import Pose
 
 __all__ = [
     "DEFAULT_TABLE_FRICTION",
+    "FIRST_FINGER_CODE",
     "GEOM_CODES",
+    "GIVER_PALM_HALF",
     "TABLE_HEIGHT",
     "ArmImpedance",
     "CompiledScene",
@@ -53,7 +55,11 @@ TABLE_HEIGHT = 0.0
 #: Table half extents (m): 1.0 x 1.0 m top, 4 cm thick; large enough for any dome start.
 TABLE_HALF = (0.5, 0.5, 0.02)
 #: Contact codes of geoms, for vectorised contact bookkeeping.
-GEOM_CODES = {"other": 0, "palm": 1, "object": 2, "table": 3}
+GEOM_CODES = {"giver": -1, "other": 0, "palm": 1, "object": 2, "table": 3}
+#: Contact code of the first finger group; the others follow (``CompiledScene.group_codes``).
+#: The giver's hand (handover task) is negative so that no test for a hand geom (the palm's
+#: code or a finger's) counts it.
+FIRST_FINGER_CODE = 4
 #: Name of the wrist camera in the compiled model (the hand's prefix is added).
 CAMERA_NAME = "wrist_camera"
 #: Name of the table's collision geom.
@@ -62,6 +68,19 @@ TABLE_GEOM = "table_top"
 TABLE_PLANE = "table_contact"
 #: Name of the weld between the mocap body and the hand (``hands.scene.hand_scene``).
 WELD_NAME = "hand_weld"
+#: Names of the giver's hand (a mocap body, handover task), its palm geom and its hold on the
+#: object (a weld, active while the giver holds).
+GIVER_BODY = "giver"
+GIVER_PALM = "giver_palm"
+GIVER_WELD = "giver_hold"
+#: Half extents (m) of the giver's palm, a box under the object: 90 x 100 mm, 30 mm thick, about
+#: an adult's hand breadth at the metacarpals (87 mm, British men, 50th percentile), palm length
+#: and hand thickness (33 mm) (S. Pheasant & C. Haslegrave, "Bodyspace", 3rd ed., 2006, hand
+#: dimensions table; rounded).
+GIVER_PALM_HALF = (0.045, 0.05, 0.015)
+#: Gap (m) between the giver's palm and the object's base: the object hangs on the weld, and the
+#: two never touch (their contacts are excluded).
+GIVER_GAP = 0.0005
 
 #: Sliding friction of household objects (plastic, glass, ceramic, cardboard) on a wooden or
 #: laminate table top. Handbook tables give few object-on-table pairs; the nearest are wood or
@@ -120,6 +139,10 @@ class CompiledScene:
         weld: id of the mocap-hand weld (``model.eq_*``).
         arm: the arm impedance the weld realises, or ``None`` for the stiff weld.
         hand_mass: the hand's mass (kg, its root's subtree).
+        giver_mocap: index of the giver's mocap body in ``data.mocap_*`` (-1: no giver).
+        giver_weld: id of the giver's weld on the object (-1: no giver).
+        giver_geoms: ids of the giver's collision geoms (empty without a giver).
+        giver_solref: the giver's weld's ``solref`` as compiled (a release scales it down).
     """
 
     model: mujoco.MjModel
@@ -145,6 +168,10 @@ class CompiledScene:
     weld: int
     arm: ArmImpedance | None
     hand_mass: float
+    giver_mocap: int = -1
+    giver_weld: int = -1
+    giver_geoms: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    giver_solref: NDArray[np.float64] = field(default_factory=lambda: np.zeros(2))
 
 
 @dataclass(frozen=True)
@@ -268,14 +295,29 @@ class ArmImpedance:
             inv_mass: MuJoCo's translational inverse mass estimate of the hand (1/kg).
             inv_inertia: its rotational inverse inertia estimate (1/(kg m^2)).
         """
-        d = ARM_IMPEDANCE
-        s = self.stiffness * (1.0 - d) * inv_mass
-        beta = self.damping * (1.0 - d) * inv_mass
-        torquescale = 2.0 * float(
-            np.sqrt(self.rotational_stiffness * inv_inertia / (self.stiffness * inv_mass))
+        return weld_softness(
+            self.stiffness, self.damping, self.rotational_stiffness, inv_mass, inv_inertia
         )
-        solimp = (d, d, 0.001, 0.5, 2.0)
-        return (-s, -beta), solimp, torquescale
+
+
+def weld_softness(
+    stiffness: float,
+    damping: float,
+    rotational_stiffness: float,
+    inv_mass: float,
+    inv_inertia: float,
+) -> tuple[tuple[float, float], tuple[float, ...], float]:
+    """A weld's ``solref``, ``solimp`` and ``torquescale`` for a spring-damper of these
+    figures (N/m, N s/m, N m/rad) on a body of MuJoCo's inverse-mass estimates ``inv_mass`` and
+    ``inv_inertia``; the derivation is :meth:`ArmImpedance.weld_parameters`'. With the impedance
+    :data:`ARM_IMPEDANCE` the weld's force is this spring-damper's whatever the body's true
+    inertia (the estimates only cancel out)."""
+    d = ARM_IMPEDANCE
+    s = stiffness * (1.0 - d) * inv_mass
+    beta = damping * (1.0 - d) * inv_mass
+    torquescale = 2.0 * float(np.sqrt(rotational_stiffness * inv_inertia / (stiffness * inv_mass)))
+    solimp = (d, d, 0.001, 0.5, 2.0)
+    return (-s, -beta), solimp, torquescale
 
 
 def _add_table(arena: mjcf.RootElement) -> None:
@@ -337,6 +379,7 @@ def build_scene(
     name: str = "mia_grasp",
     table_friction: float | None = DEFAULT_TABLE_FRICTION,
     arm: ArmImpedance | None = None,
+    giver: ArmImpedance | None = None,
 ) -> CompiledScene:
     """Assemble and compile table + hand (mocap weld, wrist camera) + object (free joint).
 
@@ -350,6 +393,8 @@ def build_scene(
             maximum rule (the object's friction), for comparisons.
         arm: the arm's endpoint impedance, realised by the weld; ``None`` keeps the stiff weld
             of :func:`~prosthesis_grasp.hands.scene.hand_scene`.
+        giver: add the giver's hand of the handover task, holding the object with this
+            endpoint impedance (:func:`_add_giver`, :func:`_apply_giver_hold`).
 
     Raises:
         ConfigError: ``table_friction`` outside :data:`TABLE_FRICTION_RANGE`, or an ``arm``
@@ -400,17 +445,20 @@ def build_scene(
         for body in mj_spec.bodies:
             if body.name.startswith(scene.prefix):
                 body.gravcomp = 1.0
+    if giver is not None:
+        _add_giver(mj_spec, f"{obj.name}/object")
     model = mj_spec.compile()
 
     prefix = scene.prefix
     geom_code = np.zeros(model.ngeom, dtype=np.int64)
-    group_codes = {group: 4 + i for i, group in enumerate(spec.finger_links)}
+    group_codes = {group: FIRST_FINGER_CODE + i for i, group in enumerate(spec.finger_links)}
     body_code = {model.body(prefix + spec.links[0].name).id: GEOM_CODES["palm"]}
     for group, links in spec.finger_links.items():
         for link in links:
             body_code[model.body(prefix + link).id] = group_codes[group]
     object_body = model.body(f"{obj.name}/object").id
     table_body = model.body("table").id
+    giver_body = model.body(GIVER_BODY).id if giver is not None else -1
     for g in range(model.ngeom):
         body = int(model.geom_bodyid[g])
         if model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0:
@@ -421,6 +469,8 @@ def build_scene(
             geom_code[g] = GEOM_CODES["object"]
         elif body == table_body:
             geom_code[g] = GEOM_CODES["table"]
+        elif body == giver_body:
+            geom_code[g] = GEOM_CODES["giver"]
     if table_friction is not None:
         geom_code[model.geom(TABLE_PLANE).id] = GEOM_CODES["table"]
     object_geoms = np.flatnonzero(geom_code == GEOM_CODES["object"])
@@ -431,6 +481,8 @@ def build_scene(
     table_geom = int(model.geom(TABLE_GEOM).id)
     if arm is not None:
         _apply_arm(model, weld, hand_root, arm)
+    if giver is not None:
+        _apply_giver_hold(model, int(model.equality(GIVER_WELD).id), object_body, giver)
     # The compiler may store either geom first; key each pair by its object geom.
     plane = int(model.geom(TABLE_PLANE).id) if table_friction is not None else -1
     pair_of_geom = {
@@ -469,6 +521,96 @@ def build_scene(
         weld=weld,
         arm=arm,
         hand_mass=float(model.body_subtreemass[hand_root]),
+        giver_mocap=int(model.body_mocapid[giver_body]) if giver is not None else -1,
+        giver_weld=int(model.equality(GIVER_WELD).id) if giver is not None else -1,
+        giver_geoms=np.flatnonzero(geom_code == GEOM_CODES["giver"]),
+        giver_solref=(
+            model.eq_solref[model.equality(GIVER_WELD).id].copy()
+            if giver is not None
+            else np.zeros(2)
+        ),
+    )
+
+
+def _add_giver(mj_spec: mujoco.MjSpec, object_body: str) -> None:
+    """The giver's hand: a mocap body whose frame is the object's while it holds it (a weld with
+    the identity relative pose), with a palm-sized box under the object's base.
+
+    The weld's softness is set after compiling (:func:`_apply_giver_hold`). The object gets
+    gravity compensation, switched on while the giver holds it (``model.body_gravcomp``; MuJoCo
+    only computes it for models compiled with some): the giver carries its weight, as the
+    user's arm carries the hand's. The palm's contacts with the object are excluded (the weld
+    holds it); its contacts with the prosthesis are what the task's ``giver_contact`` outcome
+    counts.
+    """
+    body = mj_spec.worldbody.add_body(name=GIVER_BODY, mocap=True, pos=[0.0, 0.0, 0.0])
+    half = GIVER_PALM_HALF
+    body.add_geom(
+        name=GIVER_PALM,
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=list(half),
+        pos=[0.0, 0.0, -half[2] - GIVER_GAP],
+        rgba=[0.85, 0.68, 0.58, 1.0],
+        friction=[1.0, 0.005, 0.0001],
+    )
+    weld = mj_spec.add_equality(
+        type=mujoco.mjtEq.mjEQ_WELD,
+        name=GIVER_WELD,
+        name1=GIVER_BODY,
+        name2=object_body,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+    )
+    # Weld data: anchor (3), relative pose (position 3, quaternion 4), torque scale.
+    weld.data[0:11] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    mj_spec.add_exclude(bodyname1=GIVER_BODY, bodyname2=object_body)
+    mj_spec.body(object_body).gravcomp = 1.0
+
+
+def _apply_giver_hold(
+    model: mujoco.MjModel, weld: int, object_body: int, hold: ArmImpedance
+) -> None:
+    """Make the giver's weld on the object the spring-damper ``hold``, within what the time step
+    integrates stably for this object.
+
+    A stiff hold fixes the object in space while the prosthesis closes on it, so its fingers
+    press it off-centre with their full torque, and the object shoots out of the grip when the
+    giver lets go (measured: an 80 g, 28 mm cylinder spun up to 300 rad/s within 30 ms of the
+    release and the simulation diverged). A human giver's hand yields to the receiver's grip:
+    the hold is an arm's endpoint impedance (:class:`ArmImpedance`, whose figures and sources
+    apply), so the closing grip centres the object before the release.
+
+    MuJoCo applies a soft constraint's spring and damper explicitly, so a light object (the
+    catalog's lightest is 7 g) or a small inertia (2e-7 kg m^2 about a thin cylinder's axis)
+    makes a human arm's figures unstable at the 2 ms step. Each figure is capped where
+    ``omega x step`` or ``damping / inertia x step`` reaches :data:`GIVER_STEP_LIMIT`: the
+    translational stiffness and damping by the object's mass, the rotational stiffness by its
+    smallest principal inertia (the rotational damping is ``damping x rotational stiffness /
+    stiffness``, as MuJoCo's one ``solref`` per weld ties it). Light and thin objects are
+    therefore held more loosely than the arm's figures; the rotational hold of a thin cylinder
+    is a few hundredths of N m/rad.
+    """
+    dt = float(model.opt.timestep)
+    mass = float(model.body_mass[object_body])
+    inertia = float(model.body_inertia[object_body].min())
+    limit = GIVER_STEP_LIMIT
+    stiffness = min(hold.stiffness, (limit / dt) ** 2 * mass)
+    damping = min(hold.damping, limit * mass / dt)
+    rotational = min(hold.rotational_stiffness, (limit / dt) ** 2 * inertia)
+    if damping > 0.0:
+        rotational = min(rotational, limit * inertia * stiffness / (damping * dt))
+    inv_mass, inv_inertia = (float(v) for v in model.body_invweight0[object_body])
+    solref, solimp, torquescale = weld_softness(
+        stiffness, damping, rotational, inv_mass, inv_inertia
+    )
+    model.eq_solref[weld] = solref
+    model.eq_solimp[weld] = solimp
+    model.eq_data[weld, WELD_TORQUESCALE_INDEX] = torquescale
+    logger.debug(
+        "giver hold on body %d: %.3g N/m, %.3g N s/m, %.3g N m/rad",
+        object_body,
+        stiffness,
+        damping,
+        rotational,
     )
 
 
@@ -528,6 +670,10 @@ def _add_table_plane(mj_spec: mujoco.MjSpec) -> None:
 #: Largest natural frequency x time step accepted for the compliant weld (an explicit spring
 #: integrates stably well below 2; half of one keeps the response close to the continuous one).
 MAX_OMEGA_DT = 0.5
+#: The giver's hold: the largest natural frequency x time step, and damping / inertia x time
+#: step, it is given. Below :data:`MAX_OMEGA_DT`, to leave the margin of the environment's mass
+#: randomisation (the object may be 20 % lighter than compiled).
+GIVER_STEP_LIMIT = 0.4
 
 
 def _apply_arm(model: mujoco.MjModel, weld: int, hand_root: int, arm: ArmImpedance) -> None:

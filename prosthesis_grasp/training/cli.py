@@ -33,6 +33,8 @@ _ENV_OPTIONS = (
     "split_kind",
     "approach",
     "arm",
+    "task",
+    "handover",
 )
 
 
@@ -400,6 +402,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="the simulated user's approach: v2 (default), v2_sweep or seed004",
     )
     evaluate.add_argument("--arm", default=None, help="rigid (default) or human (compliant)")
+    evaluate.add_argument(
+        "--task",
+        default=None,
+        help="grasp (default: the object on the table) or handover (a giver brings it)",
+    )
+    evaluate.add_argument(
+        "--handover", default=None, help="with --task handover: static (default) or dynamic"
+    )
     evaluate.set_defaults(handler=_eval)
 
     sweep = subparsers.add_parser(

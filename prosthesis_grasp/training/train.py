@@ -471,6 +471,9 @@ def _train_run(
                 progress_bar=progress_bar,
                 tb_log_name=config.algo.upper(),
                 reset_num_timesteps=checkpoint is None,
+                # SAC's losses (the BC term's among them) are written at every episode's end
+                # (SB3's off-policy default is every fourth); PPO logs once per rollout.
+                **({} if sac is None else {"log_interval": 1}),
             )
             wall = time.perf_counter() - start
             model.save(run_dir / MODEL_FILE)

@@ -179,7 +179,7 @@ def test_giver_carries_the_object_along_its_path_and_waits() -> None:
         hand_moves.append(float(np.linalg.norm(hand - start_hand)))
     # The hold's lead keeps the object on the giver's path (the lag uncompensated would be
     # (B v + m a) / K, about 28 mm at the transport's peak speed).
-    assert max(errors) < 0.005
+    assert max(errors) < 0.003
     assert np.linalg.norm(data.xpos[scene.object_body] - plan.exchange.pos) < 0.003
     # Static mode: the user waits at the start pose until the giver has stopped.
     assert plan.user_delay == pytest.approx(base.giver.config.transport_duration)
@@ -303,3 +303,22 @@ def test_handover_config_names() -> None:
     assert handover_config("dynamic").mode == "dynamic"
     cfg = HandoverConfig(release_hold=0.2)
     assert handover_config(cfg) is cfg
+
+
+def test_handover_plans_on_the_same_support_as_the_table(monkeypatch) -> None:
+    # The palm is the support plane 0.5 mm under the base, as the table is: the approach sees
+    # the same table height, the key of its grasp-synthesis cache, in both tasks.
+    heights: dict[str, float] = {}
+    for task in ("grasp", "handover"):
+        env = prosthesis_grasp.make_env("mia_grasp", task=task, objects=[OBJECT])
+        approach = env.unwrapped.approach
+        sample = approach.sample
+
+        def spy(ctx, rng, task=task, sample=sample):
+            heights[task] = ctx.table_height
+            return sample(ctx, rng)
+
+        monkeypatch.setattr(approach, "sample", spy)
+        env.reset(seed=0)
+        env.close()
+    assert heights["grasp"] == heights["handover"] == pytest.approx(-0.0005, abs=1e-12)

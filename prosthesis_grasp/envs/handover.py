@@ -311,14 +311,17 @@ class Giver:
 
     def mocap_position(self, time: float) -> NDArray[np.float64]:
         """The giver's mocap position at ``time`` (s): while it holds the object, the intended
-        path led by the hold's lag ``(B v + m a) / K``
-        (:meth:`~prosthesis_grasp.envs.scene.ArmImpedance.equilibrium_lead`), so that the
-        object follows the path in free space; after the release, the palm's own path."""
+        path led by the hold's lag ``(B v + m a) / K`` (the scene's capped hold,
+        ``CompiledScene.giver_hold``; as
+        :meth:`~prosthesis_grasp.envs.scene.ArmImpedance.equilibrium_lead` for the user's
+        arm), so that the object follows the path in free space; after the release, the palm's
+        own path."""
         position, velocity, acceleration = self._path(time)
         if self.released:
             return position
-        lead, _ = self.config.hold.equilibrium_lead(velocity, acceleration, np.zeros(3), self._mass)
-        return position + lead
+        assert self._scene is not None
+        stiffness, damping, _ = self._scene.giver_hold
+        return position + (damping * velocity + self._mass * acceleration) / stiffness
 
     def substep_positions(self, t0: float, fractions: NDArray[np.float64]) -> NDArray[np.float64]:
         """The giver's mocap positions over one control step from ``t0`` (s), linear between

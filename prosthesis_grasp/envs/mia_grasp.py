@@ -642,7 +642,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
         if giver is not None:
             base = TABLE_HEIGHT + float(rng.uniform(*giver.config.height))
         object_pose = Pose((xy[0], xy[1], base), (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)))
-        support = TABLE_HEIGHT if giver is None else base - GIVER_GAP
+        # The support's height in the object's frame: the same float for the table and the
+        # palm (both 0.5 mm under the base), so that the grasp synthesis' cache, keyed by it,
+        # serves both tasks.
+        support = TABLE_HEIGHT - object_pose.pos[2] if giver is None else -GIVER_GAP
         adr = scene.object_qpos
         data.qpos[adr : adr + 3] = object_pose.pos
         data.qpos[adr + 3 : adr + 7] = object_pose.quat
@@ -659,7 +662,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
                 object_spec=obj,
                 key=scene_key,
                 mesh=self._mesh_for(scene_key, obj),
-                table_height=support - object_pose.pos[2],
+                table_height=support,
                 control_rate=1.0 / self.control_dt,
             ),
             rng,

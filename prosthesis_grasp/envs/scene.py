@@ -143,6 +143,8 @@ class CompiledScene:
         giver_weld: id of the giver's weld on the object (-1: no giver).
         giver_geoms: ids of the giver's collision geoms (empty without a giver).
         giver_solref: the giver's weld's ``solref`` as compiled (a release scales it down).
+        giver_hold: the hold's stiffness (N/m), damping (N s/m) and rotational stiffness
+            (N m/rad) after :func:`_apply_giver_hold`'s caps (zeros without a giver).
     """
 
     model: mujoco.MjModel
@@ -172,6 +174,7 @@ class CompiledScene:
     giver_weld: int = -1
     giver_geoms: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     giver_solref: NDArray[np.float64] = field(default_factory=lambda: np.zeros(2))
+    giver_hold: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -481,8 +484,11 @@ def build_scene(
     table_geom = int(model.geom(TABLE_GEOM).id)
     if arm is not None:
         _apply_arm(model, weld, hand_root, arm)
+    giver_hold = (0.0, 0.0, 0.0)
     if giver is not None:
-        _apply_giver_hold(model, int(model.equality(GIVER_WELD).id), object_body, giver)
+        giver_hold = _apply_giver_hold(
+            model, int(model.equality(GIVER_WELD).id), object_body, giver
+        )
     # The compiler may store either geom first; key each pair by its object geom.
     plane = int(model.geom(TABLE_PLANE).id) if table_friction is not None else -1
     pair_of_geom = {
@@ -529,6 +535,7 @@ def build_scene(
             if giver is not None
             else np.zeros(2)
         ),
+        giver_hold=giver_hold,
     )
 
 
@@ -568,9 +575,10 @@ def _add_giver(mj_spec: mujoco.MjSpec, object_body: str) -> None:
 
 def _apply_giver_hold(
     model: mujoco.MjModel, weld: int, object_body: int, hold: ArmImpedance
-) -> None:
+) -> tuple[float, float, float]:
     """Make the giver's weld on the object the spring-damper ``hold``, within what the time step
-    integrates stably for this object.
+    integrates stably for this object; returns the stiffness, damping and rotational stiffness
+    it got.
 
     A stiff hold fixes the object in space while the prosthesis closes on it, so its fingers
     press it off-centre with their full torque, and the object shoots out of the grip when the
@@ -588,6 +596,11 @@ def _apply_giver_hold(
     stiffness``, as MuJoCo's one ``solref`` per weld ties it). Light and thin objects are
     therefore held more loosely than the arm's figures; the rotational hold of a thin cylinder
     is a few hundredths of N m/rad.
+
+    The weld acts at the object's centre of mass (its anchor, and the same point in the giver's
+    frame), so that the translational spring, which carries the object along the path, exerts
+    no torque on it: anchored at the base, a 28 x 80 mm cylinder, loosely held in rotation,
+    tilted at up to 4.6 rad/s during the transport and the simulation diverged.
     """
     dt = float(model.opt.timestep)
     mass = float(model.body_mass[object_body])
@@ -605,6 +618,9 @@ def _apply_giver_hold(
     model.eq_solref[weld] = solref
     model.eq_solimp[weld] = solimp
     model.eq_data[weld, WELD_TORQUESCALE_INDEX] = torquescale
+    centre = model.body_ipos[object_body]
+    model.eq_data[weld, 0:3] = centre  # the anchor on the object
+    model.eq_data[weld, 3:6] = centre  # where it sits in the giver's frame
     logger.debug(
         "giver hold on body %d: %.3g N/m, %.3g N s/m, %.3g N m/rad",
         object_body,
@@ -612,6 +628,7 @@ def _apply_giver_hold(
         damping,
         rotational,
     )
+    return stiffness, damping, rotational
 
 
 def _table_pair(

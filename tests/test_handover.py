@@ -322,3 +322,29 @@ def test_handover_plans_on_the_same_support_as_the_table(monkeypatch) -> None:
         env.reset(seed=0)
         env.close()
     assert heights["grasp"] == heights["handover"] == pytest.approx(-0.0005, abs=1e-12)
+
+
+def test_record_writes_handover_episodes(tmp_path) -> None:
+    pytest.importorskip("minari")
+    from prosthesis_grasp.datasets import load_demonstrations, record_demonstrations
+
+    out = tmp_path / "demos"
+    result = record_demonstrations(
+        out, "close_at_goal", 1, objects=[OBJECT], task="handover", handover="dynamic"
+    )
+    demos = load_demonstrations(out)
+    assert demos.info["env_kwargs"]["task"] == "handover"
+    assert demos.info["env_kwargs"]["handover"] == "dynamic"
+    # The recorded episode is the one eval runs on the same plan: the same outcome as the env
+    # gives directly for that reset seed.
+    (record,) = result.records
+    env = _env("dynamic", n_points=256, n_imagined=64)
+    policy = make_baseline("close_at_goal", env)
+    obs, info = env.reset(seed=record.reset_seed, options={"object": OBJECT})
+    done = False
+    while not done:
+        action, _ = policy.predict(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+    assert info["outcome"] == record.outcome == demos.episodes[0].metadata["outcome"]
+    env.close()

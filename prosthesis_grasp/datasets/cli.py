@@ -31,6 +31,8 @@ def _record(args: argparse.Namespace) -> int:
             split=args.split,
             split_kind=args.split_kind,
             approach=args.approach,
+            task=args.task,
+            handover=args.handover,
             objects=args.objects,
             workers=args.workers,
             base_seed=args.seed,
@@ -81,6 +83,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--approach",
         default=None,
         help="the simulated user's approach: v2 (default), v2_sweep or seed004",
+    )
+    record.add_argument(
+        "--task",
+        default=None,
+        help="grasp (default: the object on the table) or handover (a giver brings it)",
+    )
+    record.add_argument(
+        "--handover", default=None, help="with --task handover: static (default) or dynamic"
     )
     record.add_argument(
         "--objects",

@@ -320,6 +320,8 @@ def record_demonstrations(
     split: str = "seen",
     split_kind: str | None = None,
     approach: str | None = None,
+    task: str | None = None,
+    handover: str | None = None,
     objects: Sequence[str] | None = None,
     workers: int = 1,
     base_seed: int = 0,
@@ -331,9 +333,9 @@ def record_demonstrations(
     objects (or ``objects``) with ``episodes`` as its target, rounded up to a whole number per
     object as ``eval`` does (3 on 81 objects: 81 episodes; give ``objects`` for fewer). The
     env is the agent's (a policy's own training config; the shipped ``mia_grasp`` config for a
-    baseline) with ``split``, ``split_kind`` and ``approach`` set. The episodes run in
-    ``workers`` spawned processes (1: this one) and are written in plan order, so the dataset
-    does not depend on ``workers``.
+    baseline) with ``split``, ``split_kind``, ``approach``, ``task`` and ``handover`` set. The
+    episodes run in ``workers`` spawned processes (1: this one) and are written in plan order,
+    so the dataset does not depend on ``workers``.
 
     Args:
         out: the datasets root to write (new or empty; see the module docstring's layout).
@@ -343,6 +345,8 @@ def record_demonstrations(
         split: ``seen`` or ``unseen`` objects.
         split_kind: ``instance`` or ``category`` (default: the config's).
         approach: the simulated user's approach, ``v2`` or ``seed004`` (default: the config's).
+        task: ``grasp`` or ``handover`` (default: the config's).
+        handover: the handover's mode, ``static`` or ``dynamic`` (with ``task="handover"``).
         objects: the plan's objects, a subset of the split's.
         workers: worker processes.
         base_seed: the plan's base seed (``eval --seed``).
@@ -372,7 +376,12 @@ def record_demonstrations(
     out = Path(out)
     _prepare_out(out, overwrite)
     resolved = resolve_agent(**_agent_arguments(spec))
-    overrides = {"split_kind": split_kind, "approach": approach}
+    overrides = {
+        "split_kind": split_kind,
+        "approach": approach,
+        "task": task,
+        "handover": handover,
+    }
     env_kwargs = {
         **resolved.config.env_kwargs,
         **{k: v for k, v in overrides.items() if v is not None},

@@ -244,12 +244,23 @@ def _grasp_synthesis_sweep(trajectory: TrajectoryConfig | None, control_rate: fl
     )
 
 
+def _grasp_synthesis_dense(trajectory: TrajectoryConfig | None, control_rate: float) -> Approach:
+    from prosthesis_grasp.envs.approach_v2 import GraspSynthesisApproach
+    from prosthesis_grasp.trajectories.grasps import GraspConfig
+
+    return GraspSynthesisApproach(
+        trajectory, control_rate, GraspConfig(dense_path=True), name="v2_dense"
+    )
+
+
 APPROACHES: dict[str, Callable[[TrajectoryConfig | None, float], Approach]] = {
     "seed004": Seed004Approach,
     "v2": _grasp_synthesis,
     # v2 with standoffs and lateral shifts for every roll, scored with the closing sweep
     # (docs/DESIGN.md, "Approach v2"): a tie with v2 in success, more pushes before the goal.
     "v2_sweep": _grasp_synthesis_sweep,
+    # v2's candidates with every hand point checked along the path (GraspConfig.dense_path).
+    "v2_dense": _grasp_synthesis_dense,
 }
 
 

@@ -246,7 +246,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
     ``action_noise`` and ``obs_noise`` (fractions of the range, Gaussian sigma), ``reward``,
     ``success``, ``sparse_reward``, ``randomization``, ``trajectory``, ``approach``
     (``v2``: grasp synthesis, :mod:`~prosthesis_grasp.envs.approach_v2`; ``v2_sweep``: its
-    larger candidate set; ``seed004``: the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
+    larger candidate set; ``v2_dense``: v2 with every hand point checked along the path;
+    ``seed004``: the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
     (``rigid``; ``human``: a human arm's endpoint impedance, or an
     :class:`~prosthesis_grasp.envs.scene.ArmImpedance`), ``emg``
     (``None``/``"simulated"``), ``autonomy`` (``autonomous``/``confirm``), ``preshape_limit``
@@ -262,7 +263,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
       by MuJoCo's maximum rule), randomised with the object's friction; ``arm=`` makes the
       simulated arm compliant. The catalog holds 108 objects (v0: 36). ``v2_sweep``: v2's
       candidates at every standoff and lateral shift, scored with the closing sweep (where
-      the thumb and the fingers first meet the object).
+      the thumb and the fingers first meet the object), its paths checked with every point
+      of the hand's shells (``GraspConfig.dense_path``); ``v2_dense``: v2's candidates with
+      that check.
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its

@@ -388,7 +388,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     evaluate.add_argument(
         "--approach",
         default=None,
-        help="the simulated user's approach: v2 (default), v2_sweep or seed004",
+        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense or seed004",
     )
     evaluate.add_argument("--arm", default=None, help="rigid (default) or human (compliant)")
     evaluate.set_defaults(handler=_eval)

@@ -174,6 +174,24 @@ def _even_subsample(points: NDArray[np.float64], n: int) -> NDArray[np.float64]:
     return points[np.linspace(0, len(points) - 1, n).round().astype(int)]
 
 
+def _slab_limits(
+    g: NDArray[np.float64], rate: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per half-space ``g + t rate < 0`` (``g`` ``(..., F)``, ``rate`` ``(F,)``), the travel
+    ``t`` from which and up to which it holds: ``(lower, upper)``, each ``(..., F)`` (``-inf``
+    / ``+inf`` where unbounded; an empty ``[+inf, -inf]`` where a plane parallel to the travel
+    never holds)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = -g / rate
+    parallel = rate == 0.0
+    never = parallel & (g >= 0.0)
+    lower = np.where(rate < 0.0, root, -np.inf)
+    upper = np.where(rate > 0.0, root, np.inf)
+    lower = np.where(never, np.inf, lower)
+    upper = np.where(never, -np.inf, upper)
+    return lower, upper
+
+
 #: The closure fraction recorded for a digit that never reaches the object in the sweep.
 SWEEP_NEVER = 1.25
 
@@ -436,6 +454,68 @@ class ObjectGeometry:
             inside |= np.einsum("ij,ij->i", offsets, offsets) < sphere[3] ** 2
         return inside.reshape(p.shape[:-1])
 
+    def swept_hits(
+        self,
+        starts: NDArray[np.float64],
+        direction: NDArray[np.float64],
+        length: float,
+        margin: float,
+    ) -> NDArray[np.bool_]:
+        """Whether each point moving in a straight line from ``starts`` (``(N, 3)``) ``length``
+        m along the unit ``direction`` comes closer than ``margin`` (m) to the object anywhere
+        on the way, by the same measure as :meth:`clearance` (a hull piece's largest plane
+        distance inside its bounding box grown by ``margin``; spheres exactly).
+
+        Continuous, not sampled: per point and hull piece, the part of the line inside every
+        plane grown by ``margin`` and inside the grown box is an interval of the travel
+        (clipping the line against each half-space), and the point hits when that interval
+        meets ``[0, length]``. The straight final segment of a reach is checked this way with
+        every point of the hand, so that a thin thumb passing between sampled poses or between
+        subsampled points is still seen.
+        """
+        a = np.asarray(starts, dtype=np.float64).reshape(-1, 3)
+        d = np.asarray(direction, dtype=np.float64)
+        hit = np.zeros(len(a), dtype=bool)
+        if self.planes:
+            # Points whose whole travel stays outside the pieces' common box grown by margin
+            # cannot hit a hull piece.
+            lo, hi = self._pieces_box
+            end = a + length * d
+            near = np.flatnonzero(
+                (np.minimum(a, end) <= hi + margin).all(axis=1)
+                & (np.maximum(a, end) >= lo - margin).all(axis=1)
+            )
+            if near.size:
+                q = a[near]
+                # Plane k holds n.x + d_k < margin along x = q + t d where
+                # (n.q + d_k - margin) + t (n.d) < 0.
+                g = q @ self._normals.T + (self._offsets - margin)  # (n, F)
+                rate = self._normals @ d  # (F,)
+                t_lo, t_hi = _slab_limits(g, rate)
+                enter = np.maximum.reduceat(t_lo, self._piece_starts, axis=1)
+                leave = np.minimum.reduceat(t_hi, self._piece_starts, axis=1)
+                # The piece's bounding box grown by margin, one slab per axis.
+                boxes = self._boxes  # (P, 2, 3)
+                for axis in range(3):
+                    below = q[:, None, axis] - (boxes[None, :, 0, axis] - margin)  # >= 0 inside
+                    above = (boxes[None, :, 1, axis] + margin) - q[:, None, axis]
+                    box_lo, box_hi = _slab_limits(
+                        np.stack([-below, -above], axis=-1),
+                        np.array([-d[axis], d[axis]]),
+                    )
+                    enter = np.maximum(enter, box_lo.max(axis=-1))
+                    leave = np.minimum(leave, box_hi.min(axis=-1))
+                enter = np.maximum(enter, 0.0)
+                leave = np.minimum(leave, float(length))
+                hit[near] = (enter < leave).any(axis=1)
+        for sphere in self.spheres:
+            # The travel's nearest point to the centre.
+            offset = sphere[:3] - a
+            t = np.clip(offset @ d, 0.0, float(length))
+            gap = np.linalg.norm(offset - t[:, None] * d, axis=1) - sphere[3]
+            hit |= gap < margin
+        return hit
+
     def occupied(self, points: NDArray[np.float64]) -> NDArray[np.bool_]:
         """:meth:`contains` to within :data:`_VOXEL` (m): a lookup in a voxel grid of the
         pieces built on the first call (the closing sweep tests about a thousand points per
@@ -452,6 +532,50 @@ class ObjectGeometry:
         i = index[inside]
         out[inside] = occupancy[i[:, 0], i[:, 1], i[:, 2]]
         return out.reshape(p.shape[:-1])
+
+    def near(self, points: NDArray[np.float64], margin: float) -> NDArray[np.bool_]:
+        """Whether each of the points ``(..., 3)`` lies within about ``margin`` (m) of the
+        object: its voxel (:data:`_VOXEL`) lies within ``margin`` of an occupied voxel
+        (:meth:`occupied`'s grid grown by ``margin``, built once per margin; a voxel lookup,
+        so right to within a voxel's half-diagonal, 1.3 mm)."""
+        grids = self.__dict__.setdefault("_near_grids", {})
+        grid = grids.get(margin)
+        if grid is None:
+            grid = self._grown_grid(margin)
+            grids[margin] = grid
+        lo, flat, strides, last = grid
+        p = np.asarray(points, dtype=np.float64)
+        # The grid has a clear border: a point outside it is clipped onto the border, and
+        # truncation towards zero (instead of floor) only matters in (-1, 0) voxels, on the
+        # border too. 4 passes over the points instead of 9 (it runs on every reach).
+        index = ((p.reshape(-1, 3) - lo) * (1.0 / _VOXEL)).astype(np.int64)
+        np.clip(index, 0, last, out=index)
+        return flat[index @ strides].reshape(p.shape[:-1])
+
+    def _grown_grid(
+        self, margin: float
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64], NDArray[np.int64]]:
+        """:meth:`occupied`'s grid padded and dilated by a ball of ``margin`` (m): a voxel is
+        set when an occupied voxel's centre lies within ``margin`` of its centre; with a
+        border of clear voxels. Its lower corner, the flat occupancy, the strides of the flat
+        index and the largest index per axis."""
+        from scipy.ndimage import binary_dilation
+
+        self.occupied(np.zeros((0, 3)))  # builds the grid
+        lo, occupancy = self.__dict__["_grid"]
+        reach = max(math.ceil(margin / _VOXEL), 0)
+        padded = np.pad(occupancy, reach)
+        if reach:
+            offsets = np.arange(-reach, reach + 1)
+            squares = offsets**2
+            ball = (
+                squares[:, None, None] + squares[None, :, None] + squares[None, None, :]
+            ) * _VOXEL**2 <= margin**2 + 1e-12
+            padded = binary_dilation(padded, structure=ball)
+        padded = np.pad(padded, 1)
+        shape = np.array(padded.shape, dtype=np.int64)
+        strides = np.array([shape[1] * shape[2], shape[2], 1], dtype=np.int64)
+        return lo - (reach + 1) * _VOXEL, padded.ravel(), strides, shape - 1
 
     def _voxel_grid(self) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
         """The lower corner and the occupancy of the voxels over the bounding box: a voxel is
@@ -528,6 +652,14 @@ class GraspConfig:
         path_margin: least clearance (m) of the open hand from the object along the Bezier
             part of a sampled path; a closer path is resampled.
         path_points: hand points used for the path check (an even subsample).
+        dense_path: also check every hand point (all of the open hand's shell vertices, 634
+            on the Mia, against ``path_points``' 160, of which 24 on the thumb 1-2 cm apart):
+            the straight final segment continuously (:meth:`ObjectGeometry.swept_hits`) when
+            the candidates are made, and the sampled path's last :data:`_DENSE_WINDOW` s
+            before the pre-grasp pose at poses :data:`_DENSE_STEP` apart (the env moves the
+            hand linearly between samples) in a voxel grid of the object when a reach is
+            sampled, each only where the subsample's check has passed. ``False``: the
+            subsample alone (approach v2 as released).
         max_resamples: paths tried per trajectory before giving up.
     """
 
@@ -547,29 +679,36 @@ class GraspConfig:
     choice_temperature: float = 0.3
     path_margin: float = 0.002
     path_points: int = 160
+    dense_path: bool = False
     max_resamples: int = 30
 
     @classmethod
     def with_closing_sweep(cls) -> GraspConfig:
         """The candidate set of ``approach="v2_sweep"``: every standoff (0-4.5 cm) and three
         lateral shifts (0-4 cm) for every roll, scored with :data:`SWEEP_WEIGHTS` (the
-        closing sweep's features among them)."""
+        closing sweep's features among them), paths checked with every hand point
+        (``dense_path``: a lateral shift brings the thumb near a mug's handle and body, which
+        the subsample's gaps let through)."""
         return cls(
             standoffs=(0.0, 0.015, 0.03, 0.045),
             standoff_mode="all",
             lateral_shifts=(0.0, 0.02, 0.04),
             weights=SWEEP_WEIGHTS,
+            dense_path=True,
         )
 
     def synthesis_key(self) -> tuple[Any, ...]:
         """The fields the candidates' poses and features depend on (not the score's weights,
-        nor how a reach is sampled): what a cache of candidates is keyed by."""
-        return (
+        nor how a reach is sampled): what a cache of candidates is keyed by. ``dense_path``
+        enters only when set, so that the keys of the candidate sets made without it (and
+        their cached files) stay what they were."""
+        key: tuple[Any, ...] = (
             self.azimuths, self.elevations, self.rolls, self.aim_fractions,
             self.surface_offset, self.standoffs, self.standoff_mode, self.lateral_shifts,
             self.min_object_clearance,
             self.min_table_clearance, self.finger_clearance_cap, self.path_points,
         )  # fmt: skip
+        return (*key, ("dense_path", True)) if self.dense_path else key
 
     def __post_init__(self) -> None:
         unknown = sorted({name for name, _ in self.weights} - set(SCORE_FEATURES))
@@ -732,6 +871,7 @@ def synthesize_grasps(
     height = float(high - low)
     centre_xy = obj.bounds[:, :2].mean(axis=0)
     points = hand.subsampled(cfg.path_points)
+    dense = hand.points if cfg.dense_path else None
     fingers = points[:, 2] > hand.palm_depth
     closing = hand.closing_axis
     thumb_side = hand.thumb_side
@@ -774,7 +914,7 @@ def synthesize_grasps(
                             keep = standoff == cfg.standoffs[-1] and shift == cfg.lateral_shifts[0]
                             goal = surface - (cfg.surface_offset + standoff) * z
                             c = _candidate(
-                                obj, hand, cfg, points, fingers, closing, table_height,
+                                obj, hand, cfg, points, dense, fingers, closing, table_height,
                                 pregrasp_distance, float(azimuth), elevation, aim, roll,
                                 rotation, goal, surface, standoff, shift, keep,
                             )  # fmt: skip
@@ -838,6 +978,7 @@ def _candidate(
     hand: HandGeometry,
     cfg: GraspConfig,
     points: NDArray[np.float64],
+    dense: NDArray[np.float64] | None,
     fingers: NDArray[np.bool_],
     closing: NDArray[np.float64],
     table_height: float,
@@ -855,8 +996,10 @@ def _candidate(
 ) -> GraspCandidate | None:
     """One candidate, its clearances checked along the straight final segment and scored;
     ``None`` for one that fails a clearance, unless ``keep`` (then it is scored and marked
-    infeasible). The checks run cheapest first: about 19 of 20 candidates fail one, and the
-    features (the width, the closing sweep) cost more than the checks."""
+    infeasible). ``dense`` (every hand point, grasp frame; ``None`` without
+    ``GraspConfig.dense_path``) is swept continuously along the segment once the subsample's
+    sampled check has passed. The checks run cheapest first: about 19 of 20 candidates fail
+    one, and the features (the width, the closing sweep) cost more than the checks."""
     segment = _segment_points(points, rotation, goal, pregrasp_distance)
     min_table = float(segment[..., 2].min()) - table_height
     if len(hand.closing_points):
@@ -868,6 +1011,23 @@ def _candidate(
     min_object = float(object_clear.min())
     if not keep and min_object < cfg.min_object_clearance:
         return None
+    swept_clear = True
+    if dense is not None:
+        # Every point of the open hand, moved continuously from the pre-grasp pose to the goal
+        # (the subsample's 4 poses leave 1-2 cm between the thumb's points and 2.7 cm of travel
+        # between poses: a mug's handle fits in the gaps).
+        z = rotation[:, 2]
+        at_goal = dense @ rotation.T + goal
+        start = at_goal - pregrasp_distance * z
+        lowest = min(float(at_goal[:, 2].min()), float(start[:, 2].min())) - table_height
+        min_table = min(min_table, lowest)
+        if not keep and min_table < cfg.min_table_clearance:
+            return None
+        swept_clear = not bool(
+            obj.swept_hits(start, z, pregrasp_distance, cfg.min_object_clearance).any()
+        )
+        if not keep and not swept_clear:
+            return None
     features = _features(
         obj, hand, rotation, goal, surface, object_clear[-1], fingers, closing,
         obj.surface_points, table_height,
@@ -876,6 +1036,7 @@ def _candidate(
         min_object >= cfg.min_object_clearance
         and min_table >= cfg.min_table_clearance
         and features["width_fraction"] <= 1.0
+        and swept_clear
     )
     features.update(
         roll_cos=math.cos(roll),
@@ -1009,8 +1170,12 @@ class HandPoints:
         points: the subsample, ``(n, 3)``.
         centre: its bounding sphere's centre (the points' mean).
         radius: its bounding sphere's radius (m).
-        source: every point, ``(N, 3)`` (to subsample again for another ``limit``).
+        source: every point, ``(N, 3)`` (to subsample again for another ``limit``, and the
+            dense check of ``GraspConfig.dense_path``).
         limit: the most points kept.
+        source_centre: the bounding sphere of every point: its centre (their mean) ...
+        source_radius: ... and its radius (m).
+        source_reach: the largest distance (m) of a point from the root.
     """
 
     points: NDArray[np.float64]
@@ -1018,6 +1183,9 @@ class HandPoints:
     radius: float
     source: NDArray[np.float64]
     limit: int
+    source_centre: NDArray[np.float64]
+    source_radius: float
+    source_reach: float
 
     @classmethod
     def of(cls, points: ArrayLike, limit: int) -> HandPoints:
@@ -1032,7 +1200,12 @@ class HandPoints:
         subsample = _even_subsample(source, int(limit))
         centre = subsample.mean(axis=0)
         radius = float(np.linalg.norm(subsample - centre, axis=1).max())
-        return cls(subsample, centre, radius, source, int(limit))
+        source_centre = source.mean(axis=0)
+        source_radius = float(np.linalg.norm(source - source_centre, axis=1).max())
+        reach = float(np.linalg.norm(source, axis=1).max())
+        return cls(
+            subsample, centre, radius, source, int(limit), source_centre, source_radius, reach
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -1090,6 +1263,69 @@ def _path_clearance(
     return float(obj.clearance(points, cap=cap).min()), lowest
 
 
+#: Most travel (m) of any hand point between two poses of the dense check of a sampled path:
+#: less than the Mia thumb's thickness (about 15 mm) and a mug handle's (8-10 mm). Between two
+#: samples the hand is placed as many times as that needs, linearly in position and
+#: normalised-linearly in orientation as the env's mocap moves between them (in the last
+#: 0.25 s before the pre-grasp pose a hand point travels 8 mm per 50 ms sample in the median,
+#: up to 39 mm: 40 reaches to mug_00, v2_sweep).
+_DENSE_STEP = 0.005
+#: How long (s) before the pre-grasp pose the dense check of a sampled path begins: the thumb
+#: contacts the subsample missed (v2_sweep, close-at-goal on the seen mugs) began 0.2-0.65 s
+#: before the goal, the last 0.5 s being the straight segment (checked with the candidates), so
+#: up to 0.15 s before the pre-grasp; 0.25 s keeps a margin. Earlier, the hand is far from the
+#: object (its bounding sphere test of the subsample's check passes nearly always there).
+_DENSE_WINDOW = 0.25
+
+
+def _dense_path_hits(
+    trajectory: Trajectory,
+    hand: HandPoints,
+    obj: ObjectGeometry,
+    sphere: _BoundingSphere,
+    until: float,
+    margin: float,
+) -> bool:
+    """Whether any of the hand's points (``hand.source``) comes within ``margin`` (m) of the
+    object over the last :data:`_DENSE_WINDOW` s of the trajectory before ``until`` (s, the
+    pre-grasp pose, whose straight segment the candidates' check covers), at the samples and
+    between them every :data:`_DENSE_STEP` of travel, looked up in the object's voxel grid
+    grown by ``margin`` (:meth:`ObjectGeometry.near`: the planes' test of :meth:`~
+    ObjectGeometry.clearance` took 10-20 ms a reach on a mug's 25 pieces). Only poses whose
+    hand's bounding sphere comes within ``margin`` of the object's are placed."""
+    times = trajectory.times
+    keep = np.flatnonzero((times <= until + 1e-9) & (times >= until - _DENSE_WINDOW - 1e-9))
+    if len(keep) < 2:
+        return False
+    positions = trajectory.positions[keep]
+    quats = trajectory.quaternions[keep]
+    q0, p0 = quats[:-1], positions[:-1]
+    dot = np.einsum("ij,ij->i", q0, quats[1:])
+    q1 = np.where((dot < 0.0)[:, None], -quats[1:], quats[1:])
+    dq, dp = q1 - q0, positions[1:] - p0
+    # A point r from the root travels at most |dp| + angle * r between two samples.
+    angle = 2.0 * np.arccos(np.clip(np.abs(dot), 0.0, 1.0))
+    travel = np.linalg.norm(dp, axis=1) + angle * hand.source_reach
+    steps = np.maximum(np.ceil(travel / _DENSE_STEP).astype(np.int64), 1)
+    # Each interval from its first sample (included) to its last (excluded): the pre-grasp
+    # pose itself starts the straight segment.
+    interval = np.repeat(np.arange(len(steps)), steps)
+    fraction = (np.arange(len(interval)) - np.repeat(np.cumsum(steps) - steps, steps)) / np.repeat(
+        steps, steps
+    )
+    blend = q0[interval] + fraction[:, None] * dq[interval]
+    blend /= np.linalg.norm(blend, axis=1, keepdims=True)
+    moved = p0[interval] + fraction[:, None] * dp[interval]
+    rotations = unit_quat_to_matrix(blend)
+    distance = np.linalg.norm(rotations @ hand.source_centre + moved - sphere.middle, axis=1)
+    near = distance <= hand.source_radius + sphere.half + margin
+    if not np.any(near):
+        return False
+    # (poses, points, 3), contiguous for the lookup.
+    world = np.matmul(hand.source[None], rotations[near].transpose(0, 2, 1)) + moved[near][:, None]
+    return bool(obj.near(world, margin).any())
+
+
 @dataclass(frozen=True, eq=False)
 class GraspTrajectory:
     """A sampled grasp approach and what it took.
@@ -1131,7 +1367,10 @@ def sample_grasp_trajectory(
     plan_trajectory`'s with ``config.pregrasp_distance`` (which must be set). Paths whose open
     hand (``hand_root_points``, hand-root frame; an even subsample of ``grasp.path_points``
     of them) comes closer to the object than ``grasp.path_margin`` before the pre-grasp pose,
-    or nearer the table than ``grasp.min_table_clearance``, are resampled with a new start.
+    or nearer the table than ``grasp.min_table_clearance``, are resampled with a new start;
+    with ``grasp.dense_path`` so are those in which any of the hand's points, at poses between
+    the samples too, comes closer to the object than ``grasp.path_margin`` (the straight final
+    segment's check is the candidates', made with every point).
 
     Raises:
         ConfigError: no candidates, or ``config.pregrasp_distance`` is None.
@@ -1177,6 +1416,12 @@ def sample_grasp_trajectory(
         if lowest_before - table_height < cfg.min_table_clearance:
             gap = (lowest_before - table_height) * 1e3
             reason = f"the open hand came {gap:.1f} mm from the table before pre-grasp"
+            continue
+        if cfg.dense_path and _dense_path_hits(result, hand, obj, sphere, pre, cfg.path_margin):
+            reason = (
+                f"one of the open hand's points came within {cfg.path_margin * 1e3:.1f} mm of "
+                "the object before pre-grasp"
+            )
             continue
         # The straight final segment's clearances were checked with the candidate.
         whole = min(before, choice.features["object_clearance"])

@@ -60,8 +60,8 @@ def test_make_approach_names_the_approaches_and_rejects_others() -> None:
     with pytest.raises(
         ConfigError,
         match=re.escape(
-            "approach must be one of: seed004, v2, v2_dense, v2_sweep, or an object with a name and "
-            "sample(ctx, rng) -> ApproachPlan; got 42"
+            "approach must be one of: seed004, v2, v2_dense, v2_sweep, or an object with a name "
+            "and sample(ctx, rng) -> ApproachPlan; got 42"
         ),
     ):
         make_approach(42, None, 20.0)  # type: ignore[arg-type]

@@ -559,29 +559,50 @@ class ObjectGeometry:
         set when an occupied voxel's centre lies within ``margin`` of its centre; with a
         border of clear voxels. Its lower corner, the flat occupancy, the strides of the flat
         index and the largest index per axis."""
-        from scipy.ndimage import binary_dilation
+        from scipy.ndimage import distance_transform_edt
 
-        self.occupied(np.zeros((0, 3)))  # builds the grid
-        lo, occupancy = self.__dict__["_grid"]
+        # Over the visual mesh's box (the occupied() grid) unless a collision piece reaches
+        # beyond it.
+        box = self.bounds
+        extent = np.stack([box[0], box[1]])
+        if self.planes:
+            extent = np.stack(
+                [
+                    np.minimum(extent[0], self._pieces_box[0]),
+                    np.maximum(extent[1], self._pieces_box[1]),
+                ]
+            )
+        for sphere in self.spheres:
+            extent = np.stack(
+                [
+                    np.minimum(extent[0], sphere[:3] - sphere[3]),
+                    np.maximum(extent[1], sphere[:3] + sphere[3]),
+                ]
+            )
+        if np.array_equal(extent, box):
+            self.occupied(np.zeros((0, 3)))  # builds the grid
+            lo, occupancy = self.__dict__["_grid"]
+        else:
+            lo, occupancy = self._voxel_grid(extent)
         reach = max(math.ceil(margin / _VOXEL), 0)
         padded = np.pad(occupancy, reach)
-        if reach:
-            offsets = np.arange(-reach, reach + 1)
-            squares = offsets**2
-            ball = (
-                squares[:, None, None] + squares[None, :, None] + squares[None, None, :]
-            ) * _VOXEL**2 <= margin**2 + 1e-12
-            padded = binary_dilation(padded, structure=ball)
+        if reach and padded.any():
+            # Distance (in voxels) from each voxel's centre to the nearest occupied one's.
+            gaps = distance_transform_edt(~padded)
+            padded = gaps * _VOXEL <= margin + 1e-12
         padded = np.pad(padded, 1)
         shape = np.array(padded.shape, dtype=np.int64)
         strides = np.array([shape[1] * shape[2], shape[2], 1], dtype=np.int64)
         return lo - (reach + 1) * _VOXEL, padded.ravel(), strides, shape - 1
 
-    def _voxel_grid(self) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-        """The lower corner and the occupancy of the voxels over the bounding box: a voxel is
-        occupied when its centre lies inside a piece. Each piece tests only the block of voxel
-        centres inside its own bounding box."""
-        lo, hi = self.bounds
+    def _voxel_grid(
+        self, bounds: NDArray[np.float64] | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+        """The lower corner and the occupancy of the voxels over ``bounds`` (``(2, 3)``; the
+        visual mesh's bounding box by default): a voxel is occupied when its centre lies
+        inside a piece. Each piece tests only the block of voxel centres inside its own
+        bounding box."""
+        lo, hi = self.bounds if bounds is None else bounds
         shape = np.maximum(np.ceil((hi - lo) / _VOXEL).astype(int), 1)
         axes = [lo[i] + (np.arange(shape[i]) + 0.5) * _VOXEL for i in range(3)]
         occupancy = np.zeros(tuple(shape), dtype=bool)

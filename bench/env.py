@@ -9,6 +9,9 @@ Measures, single process, one core (torch not involved):
   visited (median), and, for reference, each part isolated and repeated at the same state (a
   best case); the ratio env step / unavoidable work (target <= 1.5);
 - reset time once the object's scene is cached (target < 5 ms), and the first (compiling) reset;
+  with ``--reset-approaches v2,v2_sweep,v2_dense`` the cached reset of each approach on
+  ``--reset-objects`` too, their timed resets interleaved in rounds (a ratio to the first
+  approach's, in the same process);
 - the scripted baselines' success on the seen and unseen splits (``--episodes`` each).
 
 Run: ``MUJOCO_GL=egl .venv/bin/python bench/env.py [--steps 2000] [--episodes 20]``
@@ -122,6 +125,33 @@ def step_figures(steps: int) -> dict[str, float]:
     }
 
 
+def cached_resets(
+    approaches: list[str], objects: list[str], repeats: int = 50, rounds: int = 5
+) -> dict[tuple[str, str], float]:
+    """Median cached reset (s) per (approach, object): one env per approach, each object's
+    first reset (compiling its scene, synthesising or reading its candidates) untimed, then
+    ``rounds`` rounds of ``repeats / rounds`` resets per approach in turn, so that a load on
+    the machine falls on every approach alike."""
+    envs = {a: MiaGraspEnv(objects=objects, approach=a) for a in approaches}
+    out = {}
+    for name in objects:
+        times: dict[str, list[float]] = {a: [] for a in approaches}
+        for env in envs.values():
+            env.reset(seed=0, options={"object": name})
+        for r in range(rounds):
+            for a, env in envs.items():
+                for k in range(repeats // rounds):
+                    seed = 1 + r * repeats + k
+                    start = time.perf_counter()
+                    env.reset(seed=seed, options={"object": name})
+                    times[a].append(time.perf_counter() - start)
+        for a in approaches:
+            out[(a, name)] = float(np.median(times[a]))
+    for env in envs.values():
+        env.close()
+    return out
+
+
 def baseline_success(episodes: int) -> dict[tuple[str, str], tuple[float, dict[str, int]]]:
     results = {}
     for split in ("seen", "unseen"):
@@ -147,7 +177,34 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument(
+        "--reset-approaches",
+        default="",
+        help="comma-separated approaches whose cached resets are compared (e.g. v2,v2_sweep)",
+    )
+    parser.add_argument("--reset-objects", default="can_00,mug_00,bowl_00")
+    parser.add_argument(
+        "--steps-off", action="store_true", help="skip the step figures (resets only)"
+    )
     args = parser.parse_args()
+    if args.reset_approaches:
+        approaches = args.reset_approaches.split(",")
+        objects = args.reset_objects.split(",")
+        resets = cached_resets(approaches, objects)
+        rows = []
+        for name in objects:
+            first = resets[(approaches[0], name)]
+            rows.append(
+                [name]
+                + [
+                    f"{1e3 * resets[(a, name)]:.2f} ({resets[(a, name)] / first:.2f}x)"
+                    for a in approaches
+                ]
+            )
+        print(f"cached reset, median ms (x {approaches[0]}), interleaved rounds:")
+        print("\n".join(markdown_table(["object", *approaches], rows)))
+        if args.steps_off:
+            return
     f = step_figures(args.steps)
     print(
         f"env step (default observation): {f['env_step_ms']:.3f} ms median "

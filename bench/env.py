@@ -128,22 +128,22 @@ def step_figures(steps: int) -> dict[str, float]:
 def cached_resets(
     approaches: list[str], objects: list[str], repeats: int = 50, rounds: int = 5
 ) -> dict[tuple[str, str], float]:
-    """Median cached reset (s) per (approach, object): one env per approach, each object's
-    first reset (compiling its scene, synthesising or reading its candidates) untimed, then
-    ``rounds`` rounds of ``repeats / rounds`` resets per approach in turn, so that a load on
-    the machine falls on every approach alike."""
+    """Median cached reset (s) per (approach, object) at scale 1: one env per approach, each
+    object's first reset (compiling its scene, synthesising or reading its candidates)
+    untimed, then ``rounds`` rounds of ``repeats / rounds`` resets per approach in turn, so
+    that a load on the machine falls on every approach alike."""
     envs = {a: MiaGraspEnv(objects=objects, approach=a) for a in approaches}
     out = {}
     for name in objects:
         times: dict[str, list[float]] = {a: [] for a in approaches}
         for env in envs.values():
-            env.reset(seed=0, options={"object": name})
+            env.reset(seed=0, options={"object": name, "scale": 1.0})
         for r in range(rounds):
             for a, env in envs.items():
                 for k in range(repeats // rounds):
                     seed = 1 + r * repeats + k
                     start = time.perf_counter()
-                    env.reset(seed=seed, options={"object": name})
+                    env.reset(seed=seed, options={"object": name, "scale": 1.0})
                     times[a].append(time.perf_counter() - start)
         for a in approaches:
             out[(a, name)] = float(np.median(times[a]))

@@ -31,7 +31,7 @@ ENV_KWARGS = (
     "hand, split, split_kind, objects, camera, render_size, control_hz, n_points, n_imagined, "
     "memory_frames, wrist_correction, action_noise, obs_noise, reward, success, sparse_reward, "
     "randomization, trajectory, approach, arm, emg, autonomy, preshape_limit, obs_images, "
-    "render_mode, catalog, max_episode_steps, disable_env_checker"
+    "render_mode, catalog, task, handover, max_episode_steps, disable_env_checker"
 )
 #: A run of a few seconds: one env in this process, small clouds, one 32-step update.
 TINY: dict[str, Any] = {

@@ -47,13 +47,16 @@ import typing
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
 from numpy.typing import NDArray
 
 from prosthesis_grasp.errors import ConfigError
+
+if TYPE_CHECKING:
+    from prosthesis_grasp.datasets.record import Demonstrations
 
 __all__ = [
     "OFFLINE_FILES",
@@ -62,6 +65,7 @@ __all__ = [
     "OfflineResult",
     "build_model",
     "check_dataset",
+    "load_checked_dataset",
     "load_offline_data",
     "train_offline",
 ]
@@ -307,18 +311,16 @@ def check_dataset(config: Any, demos: Any) -> None:
         )
 
 
-def load_offline_data(config: Any, dataset: str | Path, offline: OfflineConfig) -> OfflineData:
-    """Read ``dataset`` (after :func:`check_dataset`) into samples for ``offline``'s learner.
+def load_checked_dataset(config: Any, dataset: str | Path) -> Demonstrations:
+    """The demonstrations in ``dataset``, checked to be of ``config``'s env
+    (:func:`check_dataset`).
 
     Raises:
-        ConfigError: no such folder, a dataset of another env (see :func:`check_dataset`), or
-            no successful episode with ``successes_only``.
+        ConfigError: no such folder, or a dataset of another env or observation contract.
         DataFormatError: the folder holds no dataset ``record`` wrote.
         MissingExtraError: minari is not installed (the extra ``datasets``).
     """
     from prosthesis_grasp.datasets import load_demonstrations
-    from prosthesis_grasp.policies.act import chunk_targets
-    from prosthesis_grasp.policies.loading import contract_for_config
 
     path = Path(dataset)
     if not path.exists():
@@ -328,12 +330,28 @@ def load_offline_data(config: Any, dataset: str | Path, offline: OfflineConfig) 
         )
     demos = load_demonstrations(path)
     check_dataset(config, demos)
+    return demos
+
+
+def load_offline_data(config: Any, dataset: str | Path, offline: OfflineConfig) -> OfflineData:
+    """Read ``dataset`` (after :func:`check_dataset`) into samples for ``offline``'s learner.
+
+    Raises:
+        ConfigError: no such folder, a dataset of another env (see :func:`check_dataset`), or
+            no successful episode with ``successes_only``.
+        DataFormatError: the folder holds no dataset ``record`` wrote.
+        MissingExtraError: minari is not installed (the extra ``datasets``).
+    """
+    from prosthesis_grasp.policies.act import chunk_targets
+    from prosthesis_grasp.policies.loading import contract_for_config
+
+    demos = load_checked_dataset(config, dataset)
     episodes = list(demos.episodes)
     if offline.successes_only:
         episodes = [e for e in episodes if e.metadata.get("is_success")]
         if not episodes:
             raise ConfigError(
-                f"dataset {str(path)!r} holds no successful episode and offline.successes_only "
+                f"dataset {str(dataset)!r} holds no successful episode and offline.successes_only "
                 "is true"
             )
     keys = list(contract_for_config(config).shapes)  # type: ignore[union-attr]

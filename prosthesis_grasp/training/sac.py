@@ -373,18 +373,10 @@ def load_demonstration_steps(config: Any, dataset: str | Path) -> Demonstrations
         DataFormatError: the folder holds no dataset ``record`` wrote.
         MissingExtraError: minari is not installed (the extra ``datasets``).
     """
-    from prosthesis_grasp.datasets import load_demonstrations
     from prosthesis_grasp.policies.loading import contract_for_config
-    from prosthesis_grasp.training.offline import check_dataset
+    from prosthesis_grasp.training.offline import load_checked_dataset
 
-    path = Path(dataset)
-    if not path.exists():
-        raise ConfigError(
-            f"dataset {str(path)!r} does not exist; record one with `prosthesis-grasp record "
-            "--agent close_at_goal --episodes N --out DIR` and give that DIR"
-        )
-    demos = load_demonstrations(path)
-    check_dataset(config, demos)
+    demos = load_checked_dataset(config, dataset)
     keys = list(contract_for_config(config).shapes)  # type: ignore[union-attr]
     episodes = demos.episodes
     obs = {k: np.concatenate([e.observations[k][:-1] for e in episodes]) for k in keys}

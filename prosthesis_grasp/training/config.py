@@ -44,6 +44,7 @@ __all__ = [
     "DEFAULT_ENV_ID",
     "VEC_ENVS",
     "TrainConfig",
+    "check_block_types",
     "check_env_kwargs",
     "config_path",
     "env_kwarg_names",
@@ -577,3 +578,50 @@ def load_config(
 
 #: The hyperparameter names a config block may hold.
 _FIELD_NAMES = frozenset(f.name for f in fields(TrainConfig))
+
+
+def check_block_types(cls: type, config: Any, prefix: str) -> None:
+    """Refuse values of the wrong type (``"2"`` is not an integer, ``1`` not a boolean) in a
+    config block's dataclass ``config`` (of class ``cls``; ``prefix`` names the block in the
+    messages), as the rest of a config; set numbers YAML left as text as floats and lists as
+    tuples, in place.
+
+    Raises:
+        ConfigError: naming every such key, its value and the type expected.
+    """
+    hints = typing.get_type_hints(cls)
+    values = {}
+    for f in dataclasses.fields(config):
+        value = getattr(config, f.name)
+        values[f.name] = tuple(value) if isinstance(value, list) else value
+    try:
+        checked = _block_schema(cls).model_validate(values)
+    except ValidationError as exc:
+        names = dict.fromkeys(str(e["loc"][0]) for e in exc.errors())
+        raise ConfigError(
+            "; ".join(
+                f"{prefix}.{n} must be {_describe(hints[n])}; got {getattr(config, n)!r}"
+                for n in names
+            )
+        ) from None
+    for name in hints:
+        object.__setattr__(config, name, getattr(checked, name))
+
+
+@functools.cache
+def _block_schema(cls: type) -> Any:
+    """A strict pydantic model of a block's fields (floats also read from text)."""
+
+    def schema_type(hint: Any) -> Any:
+        if hint is float:
+            return _Float
+        args = typing.get_args(hint)
+        if float in args:
+            return typing.Union[tuple(_Float if a is float else a for a in args)]  # noqa: UP007
+        return hint
+
+    hints = typing.get_type_hints(cls)
+    definitions: dict[str, Any] = {name: (schema_type(h), ...) for name, h in hints.items()}
+    return create_model(
+        f"{cls.__name__}Values", __config__=ConfigDict(strict=True, extra="forbid"), **definitions
+    )

@@ -36,14 +36,11 @@ fit of minutes to tens of minutes is rerun, deterministically).
 from __future__ import annotations
 
 import csv
-import dataclasses
-import functools
 import json
 import logging
 import math
 import sys
 import time
-import typing
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,6 +51,7 @@ import yaml
 from numpy.typing import NDArray
 
 from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.training.config import check_block_types
 
 if TYPE_CHECKING:
     from prosthesis_grasp.datasets.record import Demonstrations
@@ -137,7 +135,7 @@ class OfflineConfig:
     def __post_init__(self) -> None:
         if self.algo not in LOSSES:
             raise ConfigError(f"offline learner must be 'bc' or 'act'; got {self.algo!r}")
-        _check_types(self)
+        check_block_types(OfflineConfig, self, "offline")
         object.__setattr__(self, "head_hidden", tuple(self.head_hidden))
         if self.loss is None:
             object.__setattr__(self, "loss", LOSSES[self.algo][0])
@@ -192,52 +190,6 @@ class OfflineConfig:
         """The learner's own keys as plain values (what a config's ``offline`` block holds)."""
         keys = _COMMON + _OWN[self.algo]
         return {k: list(v) if isinstance(v := getattr(self, k), tuple) else v for k in keys}
-
-
-@functools.cache
-def _schema() -> Any:
-    """A strict pydantic model of :class:`OfflineConfig`'s fields (as config.py's)."""
-    from pydantic import ConfigDict, create_model
-
-    from prosthesis_grasp.training.config import _Float
-
-    hints = typing.get_type_hints(OfflineConfig)
-    definitions: dict[str, Any] = {
-        name: ((_Float if hint is float else hint), ...) for name, hint in hints.items()
-    }
-    return create_model(
-        "OfflineConfigValues", __config__=ConfigDict(strict=True, extra="forbid"), **definitions
-    )
-
-
-def _check_types(config: OfflineConfig) -> None:
-    """Refuse values of the wrong type (``"2"`` is not an integer, ``1`` not a boolean); set
-    numbers YAML left as text (``1e-3``) as floats and lists as tuples.
-
-    Raises:
-        ConfigError: naming every such key, its value and the type expected.
-    """
-    from pydantic import ValidationError
-
-    from prosthesis_grasp.training.config import _describe
-
-    hints = typing.get_type_hints(OfflineConfig)
-    values = {}
-    for f in dataclasses.fields(config):
-        value = getattr(config, f.name)
-        values[f.name] = tuple(value) if isinstance(value, list) else value
-    try:
-        checked = _schema().model_validate(values)
-    except ValidationError as exc:
-        names = dict.fromkeys(str(e["loc"][0]) for e in exc.errors())
-        raise ConfigError(
-            "; ".join(
-                f"offline.{n} must be {_describe(hints[n])}; got {getattr(config, n)!r}"
-                for n in names
-            )
-        ) from None
-    for name in hints:
-        object.__setattr__(config, name, getattr(checked, name))
 
 
 # ------------------------------------------------------------------------------ data

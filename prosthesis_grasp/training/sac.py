@@ -44,7 +44,6 @@ import dataclasses
 import functools
 import logging
 import math
-import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,6 +53,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.training.config import check_block_types
 
 __all__ = [
     "REPLAY_BUFFER_FILE",
@@ -75,58 +75,6 @@ REPLAY_BUFFER_FILE = "rl_model_replay_buffer_{steps}_steps.pkl"
 
 
 # ------------------------------------------------------------------------------ config blocks
-def _strict_types(cls: type, config: Any, prefix: str) -> None:
-    """Refuse values of the wrong type (``"2"`` is not an integer, ``1`` not a boolean), as the
-    rest of a config; set numbers YAML left as text as floats and lists as tuples.
-
-    Raises:
-        ConfigError: naming every such key, its value and the type expected.
-    """
-    from pydantic import ValidationError
-
-    from prosthesis_grasp.training.config import _describe
-
-    hints = typing.get_type_hints(cls)
-    values = {}
-    for f in dataclasses.fields(config):
-        value = getattr(config, f.name)
-        values[f.name] = tuple(value) if isinstance(value, list) else value
-    try:
-        checked = _schema(cls).model_validate(values)
-    except ValidationError as exc:
-        names = dict.fromkeys(str(e["loc"][0]) for e in exc.errors())
-        raise ConfigError(
-            "; ".join(
-                f"{prefix}.{n} must be {_describe(hints[n])}; got {getattr(config, n)!r}"
-                for n in names
-            )
-        ) from None
-    for name in hints:
-        object.__setattr__(config, name, getattr(checked, name))
-
-
-@functools.cache
-def _schema(cls: type) -> Any:
-    """A strict pydantic model of a block's fields (floats also read from text)."""
-    from pydantic import ConfigDict, create_model
-
-    from prosthesis_grasp.training.config import _Float
-
-    def schema_type(hint: Any) -> Any:
-        if hint is float:
-            return _Float
-        args = typing.get_args(hint)
-        if float in args:
-            return typing.Union[tuple(_Float if a is float else a for a in args)]  # noqa: UP007
-        return hint
-
-    hints = typing.get_type_hints(cls)
-    definitions: dict[str, Any] = {name: (schema_type(h), ...) for name, h in hints.items()}
-    return create_model(
-        f"{cls.__name__}Values", __config__=ConfigDict(strict=True, extra="forbid"), **definitions
-    )
-
-
 def _from_block(cls: Any, prefix: str, values: Mapping[str, Any]) -> Any:
     if not isinstance(values, Mapping):
         raise ConfigError(f"{prefix} must be a mapping of hyperparameters; got {values!r}")
@@ -184,7 +132,7 @@ class SacConfig:
     save_replay_buffer: bool = False
 
     def __post_init__(self) -> None:
-        _strict_types(SacConfig, self, "sac")
+        check_block_types(SacConfig, self, "sac")
         for name in ("buffer_size", "train_freq", "target_update_interval"):
             if getattr(self, name) < 1:
                 raise ConfigError(
@@ -272,7 +220,7 @@ class BcConfig:
     prefill: bool = True
 
     def __post_init__(self) -> None:
-        _strict_types(BcConfig, self, "bc")
+        check_block_types(BcConfig, self, "bc")
         for name in ("weight", "final_weight"):
             value = getattr(self, name)
             if value is not None and not (value >= 0 and math.isfinite(value)):

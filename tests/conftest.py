@@ -23,7 +23,10 @@ def _user_folders(
 ) -> None:
     """Point the per-user data folder at a fresh folder per test and the cache at one per
     session, so that no test reads or writes the real user's imports or CoACD cache (subprocesses
-    inherit the variables)."""
+    inherit the variables). SB3's logger, given no folder (a model learning without a
+    ``tensorboard_log``), makes one under ``SB3_LOGDIR``, by default a new ``/tmp/SB3-*`` per
+    call: the session's temporary folder instead."""
+    monkeypatch.setenv("SB3_LOGDIR", str(tmp_path_factory.getbasetemp() / "sb3_logs"))
     monkeypatch.setenv(DATA_DIR_ENV, str(tmp_path_factory.mktemp("user_data")))
     monkeypatch.setenv(CACHE_DIR_ENV, str(tmp_path_factory.getbasetemp() / "user_cache"))
 

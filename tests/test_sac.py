@@ -163,7 +163,7 @@ def _demo_mse(model: Any, demos: sac.Demonstrations) -> float:
 def _fitted_mse(demos_dir: Path, weight: float, steps: int) -> tuple[float, float, Any]:
     """The actor's MSE to the demonstrations before and after ``steps`` gradient steps with
     BC weight ``weight`` (the same seed, buffer and minibatches otherwise)."""
-    from stable_baselines3.common.logger import configure
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.vec_env import VecNormalize
 
     # Adam at 1e-3 (the offline BC's rate, offline_bc.yaml) for a fit within CI's few steps.
@@ -176,7 +176,8 @@ def _fitted_mse(demos_dir: Path, weight: float, steps: int) -> tuple[float, floa
     )  # fmt: skip
     try:
         model = sac.build_model(config, venv, 0, None)
-        model.set_logger(configure(None, []))
+        # A logger with no output: SB3's configure(None, ...) would make a folder in /tmp.
+        model.set_logger(Logger(folder=None, output_formats=[]))
         demos = sac.load_demonstration_steps(config, demos_dir)
         model.attach_demonstrations(
             demos, sac.BcConfig.from_dict(config.bc), np.random.default_rng(0)

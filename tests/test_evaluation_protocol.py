@@ -551,3 +551,43 @@ def test_compare_refuses_saved_records_of_another_plan(
         "prosthesis-grasp: error: the evaluations are not paired: episode k=0 of 'mug_a' was "
         "reset with seed 1 in A and 2 in B"
     ) in capsys.readouterr().err
+
+
+def test_compare_tells_one_agent_apart_by_its_env_settings(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A baseline against itself under two approaches: each label names its approach (the
+    table would read ``close_at_goal - close_at_goal`` otherwise); the winner is the sweep."""
+    from prosthesis_grasp.training.evaluation import summarize
+
+    paths = []
+    for approach, wins in (("v2_sweep", 6), ("v2", 0)):
+        records = [_record("mug_a", k, 100 + k, k < wins) for k in range(6)]
+        meta = {
+            "policy": "close_at_goal",
+            "split": "seen",
+            "env_id": "x",
+            "env_kwargs": {"approach": approach, "n_points": 256},
+            "base_seed": 0,
+            "protocol": {
+                "version": 2,
+                "objects": ["mug_a"],
+                "episodes_per_object": 6,
+                "seeds": 1,
+                "base_seed": 0,
+            },
+        }
+        write_eval_outputs(tmp_path / approach, meta, records, summarize(records))
+        paths.append(str(tmp_path / approach / "eval.json"))
+    assert main(["eval", "--compare", *paths, "--out", str(tmp_path / "cmp")]) == 0
+    printed = capsys.readouterr().out
+    pair = "close_at_goal (approach=v2_sweep) - close_at_goal (approach=v2)"
+    assert f"| {pair} | seen | 6 |" in printed
+    report = json.loads((tmp_path / "cmp" / "compare.json").read_text())
+    assert [a["label"] for a in report["agents"]] == [
+        "close_at_goal (approach=v2_sweep)",
+        "close_at_goal (approach=v2)",
+    ]
+    # The same settings on both sides: A and B.
+    assert main(["eval", "--compare", paths[0], paths[0], "--out", str(tmp_path / "same")]) == 0
+    assert "| close_at_goal (A) - close_at_goal (B) | seen | 6 |" in capsys.readouterr().out

@@ -1176,6 +1176,31 @@ def _is_saved(text: str) -> bool:
     return text.endswith(".json")
 
 
+def _distinct_labels(
+    a: str, b: str, meta_a: dict[str, Any], meta_b: dict[str, Any]
+) -> tuple[str, str]:
+    """The two agents' labels, told apart when they are the same agent (a baseline against
+    itself under another approach, say): each followed by the env settings in which the two
+    evaluations differ, ``close_at_goal (approach=v2_sweep)``; ``A``/``B`` suffixes when none
+    do."""
+    if a != b:
+        return a, b
+    kwargs_a = meta_a.get("env_kwargs") or {}
+    kwargs_b = meta_b.get("env_kwargs") or {}
+    keys = sorted(k for k in set(kwargs_a) | set(kwargs_b) if kwargs_a.get(k) != kwargs_b.get(k))
+    if meta_a.get("env_id") != meta_b.get("env_id"):
+        keys.insert(0, "env_id")
+        kwargs_a = {**kwargs_a, "env_id": meta_a.get("env_id")}
+        kwargs_b = {**kwargs_b, "env_id": meta_b.get("env_id")}
+    if not keys:
+        return f"{a} (A)", f"{b} (B)"
+
+    def settings(kwargs: dict[str, Any]) -> str:
+        return ", ".join(f"{k}={kwargs.get(k, 'default')}" for k in keys)
+
+    return f"{a} ({settings(kwargs_a)})", f"{b} ({settings(kwargs_b)})"
+
+
 def compare(
     out: Path,
     agent_a: str,
@@ -1250,7 +1275,7 @@ def compare(
                 metas[1].get(key),
             )
     out.mkdir(parents=True, exist_ok=True)
-    pair = (labels[0], labels[1])
+    pair = _distinct_labels(labels[0], labels[1], metas[0], metas[1])
     report = {
         "protocol": metas[0].get("protocol"),
         "agents": [

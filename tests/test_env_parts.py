@@ -44,7 +44,9 @@ def _motors() -> MotorModel:
 
 # --------------------------------------------------------------------------- approach
 def test_make_approach_names_the_approaches_and_rejects_others() -> None:
-    assert sorted(APPROACHES) == ["seed004", "v2", "v2_dense", "v2_sweep"]
+    assert sorted(APPROACHES) == ["seed004", "v2", "v2_dense", "v2_grip", "v2_sweep"]
+    grip = make_approach("v2_grip", None, 20.0)
+    assert isinstance(grip, GraspSynthesisApproach) and grip.precision is not None
     v2 = make_approach("v2", None, 25.0)
     assert isinstance(v2, GraspSynthesisApproach) and v2.name == "v2"
     assert v2.config.control_rate == 25.0 and v2.config.pregrasp_distance == (0.06, 0.08)
@@ -54,14 +56,16 @@ def test_make_approach_names_the_approaches_and_rejects_others() -> None:
     assert approach.config.aim_height == DEFAULT_TRAJECTORY.aim_height
     with pytest.raises(
         UnknownNameError,
-        match=re.escape("approach must be one of: seed004, v2, v2_dense, v2_sweep; got 'x'"),
+        match=re.escape(
+            "approach must be one of: seed004, v2, v2_dense, v2_grip, v2_sweep; got 'x'"
+        ),
     ):
         make_approach("x", None, 20.0)
     with pytest.raises(
         ConfigError,
         match=re.escape(
-            "approach must be one of: seed004, v2, v2_dense, v2_sweep, or an object with a name "
-            "and sample(ctx, rng) -> ApproachPlan; got 42"
+            "approach must be one of: seed004, v2, v2_dense, v2_grip, v2_sweep, or an object "
+            "with a name and sample(ctx, rng) -> ApproachPlan; got 42"
         ),
     ):
         make_approach(42, None, 20.0)  # type: ignore[arg-type]
@@ -70,7 +74,9 @@ def test_make_approach_names_the_approaches_and_rejects_others() -> None:
 def test_env_refuses_an_unknown_approach() -> None:
     with pytest.raises(
         UnknownNameError,
-        match=re.escape("approach must be one of: seed004, v2, v2_dense, v2_sweep; got 'v9'"),
+        match=re.escape(
+            "approach must be one of: seed004, v2, v2_dense, v2_grip, v2_sweep; got 'v9'"
+        ),
     ):
         MiaGraspEnv(objects=["can_00"], approach="v9")
 

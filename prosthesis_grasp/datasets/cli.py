@@ -82,7 +82,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     record.add_argument(
         "--approach",
         default=None,
-        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense or seed004",
+        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense, v2_grip (a "
+        "precision grip on low objects) or seed004",
     )
     record.add_argument(
         "--task",

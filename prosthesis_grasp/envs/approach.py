@@ -23,6 +23,7 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from prosthesis_grasp._checks import check_choice, check_range
 from prosthesis_grasp.envs.scene import CompiledScene
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 from prosthesis_grasp.hands import HandSpec
@@ -33,9 +34,12 @@ from prosthesis_grasp.transforms import quat_to_matrix
 __all__ = [
     "APPROACHES",
     "DEFAULT_TRAJECTORY",
+    "GRIPS",
+    "POWER_GRIP",
     "Approach",
     "ApproachContext",
     "ApproachPlan",
+    "Grip",
     "Seed004Approach",
     "hand_shell_points",
     "make_approach",
@@ -108,6 +112,34 @@ class ApproachContext:
 
 
 @dataclass(frozen=True)
+class Grip:
+    """The grip pattern the simulated user selected for an episode, as a prosthesis user picks
+    one (the Mia's grip presets, by app or an EMG gesture) before reaching: the preset the hand
+    closes and how far towards it the hand pre-shapes during the reach.
+
+    Attributes:
+        name: ``power`` (the open hand closes the cylindrical grasp around the object) or
+            ``precision`` (the thumb and index tips close on the sides of a low or small one).
+        preset: the hand preset the grip closes (a key of the hand's presets).
+        preshape: fraction (0-1) of the preset's closure the hand takes during the reach.
+    """
+
+    name: str
+    preset: str
+    preshape: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_choice("grip", self.name, GRIPS)
+        check_range("grip pre-shape", self.preshape, 0.0, 1.0)
+
+
+#: Grip names (:class:`Grip`).
+GRIPS = ("power", "precision")
+#: The grip of every approach that selects none: the open hand, closed cylindrically.
+POWER_GRIP = Grip("power", "cylindrical")
+
+
+@dataclass(frozen=True)
 class ApproachPlan:
     """One episode's approach.
 
@@ -116,10 +148,12 @@ class ApproachPlan:
             with the events ``goal`` and ``end``.
         info: what the episode reports about the approach, merged into reset()'s ``info`` and
             the last step's.
+        grip: the grip the user selected (:data:`POWER_GRIP` unless the approach selects one).
     """
 
     trajectory: Trajectory
     info: dict[str, Any]
+    grip: Grip = POWER_GRIP
 
 
 @runtime_checkable
@@ -253,6 +287,19 @@ def _grasp_synthesis_dense(trajectory: TrajectoryConfig | None, control_rate: fl
     )
 
 
+def _grasp_synthesis_grip(trajectory: TrajectoryConfig | None, control_rate: float) -> Approach:
+    from prosthesis_grasp.envs.approach_v2 import GraspSynthesisApproach, PrecisionGrip
+    from prosthesis_grasp.trajectories.grasps import GraspConfig
+
+    return GraspSynthesisApproach(
+        trajectory,
+        control_rate,
+        GraspConfig.with_closing_sweep(),
+        name="v2_grip",
+        precision=PrecisionGrip(),
+    )
+
+
 APPROACHES: dict[str, Callable[[TrajectoryConfig | None, float], Approach]] = {
     "seed004": Seed004Approach,
     "v2": _grasp_synthesis,
@@ -261,6 +308,8 @@ APPROACHES: dict[str, Callable[[TrajectoryConfig | None, float], Approach]] = {
     "v2_sweep": _grasp_synthesis_sweep,
     # v2's candidates with every hand point checked along the path (GraspConfig.dense_path).
     "v2_dense": _grasp_synthesis_dense,
+    # v2_sweep, and a precision grip (pre-shaped pinch) on objects at most 4 cm tall.
+    "v2_grip": _grasp_synthesis_grip,
 }
 
 

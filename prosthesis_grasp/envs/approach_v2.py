@@ -34,14 +34,17 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from prosthesis_grasp._checks import check_range
 from prosthesis_grasp.envs.approach import (
     DEFAULT_TRAJECTORY,
+    POWER_GRIP,
     ApproachContext,
     ApproachPlan,
+    Grip,
     hand_shell_points,
     open_hand_points,
 )
-from prosthesis_grasp.errors import ModelError
+from prosthesis_grasp.errors import ConfigError, ModelError
 from prosthesis_grasp.trajectories import TrajectoryConfig
 from prosthesis_grasp.trajectories.grasps import (
     ClosingSweep,
@@ -55,10 +58,11 @@ from prosthesis_grasp.trajectories.grasps import (
     rescored,
     sample_grasp_trajectory,
     synthesize_grasps,
+    synthesize_precision_grasps,
 )
 from prosthesis_grasp.transforms import Pose
 
-__all__ = ["V2_TRAJECTORY", "GraspSynthesisApproach", "cache_dir"]
+__all__ = ["V2_TRAJECTORY", "GraspSynthesisApproach", "PrecisionGrip", "cache_dir"]
 
 logger = logging.getLogger(__name__)
 
@@ -67,6 +71,68 @@ logger = logging.getLogger(__name__)
 #: final segment; the goal rules of seed 004 (side, low and aim heights) do not apply, the grasp
 #: synthesis chooses the goal.
 V2_TRAJECTORY = dataclasses.replace(DEFAULT_TRAJECTORY, pregrasp_distance=(0.06, 0.08))
+
+
+@dataclasses.dataclass(frozen=True)
+class PrecisionGrip:
+    """When the simulated user selects a precision grip (:class:`~prosthesis_grasp.envs.
+    approach.Grip`), and how the hand takes it.
+
+    A power grasp from the open Mia cannot hold an object less than about 4 cm tall: its open
+    thumb stands 82 mm ahead of the grasp site, so wherever the open hand clears the table the
+    closing digits meet above such an object (close-at-goal with v2_sweep: 5 of 64 episodes on
+    the 16 seen objects at most 35 mm tall or 30 mm across; 0 of 104 random candidates on the
+    seen irregulars, flat boxes and small balls, whichever the preset). Pre-shaped part-way to
+    the pinch, with the tips' midpoint at the object's mid-height and the line between them
+    level across its narrow side, 12 of 12 seen irregular_08 episodes held (docs/DESIGN.md,
+    "Approach v2").
+
+    Attributes:
+        max_height: objects at most this tall (m) get the grip (the seen objects' limit of the
+            power grasp, above).
+        preset: the hand preset the tips close (``pinch``: thumb and index, the others open).
+        preshape: fraction of the preset's closure the hand takes during the reach (the tips
+            part to about the object's width: 0.15 of the Mia's pinch leaves the thumb and
+            index tip sites 7 cm apart; more pre-shape narrows the gap below the objects'
+            widths).
+        aims: height fractions of the object at which the tips' midpoint is placed, the
+            lower preferred (``aim_weight``): mid-height held irregular_08 12 times in 12, 0.7 of
+            its height 2 in 12; 0.6 admits 3-8 times as many poses on the lowest objects.
+        aim_weight: the candidates' score per unit of aim fraction (log-odds; -5: 0.5 scores
+            0.5 above 0.6).
+        table_clearance: least height (m) of the pre-shaped and the closing hand above the
+            table at the goal and on the final segment (the power grasp's 5 mm leaves no pose
+            at mid-height on objects under about 3.3 cm; the tips brushing the table is how a
+            precision grip picks up a flat object, and a table contact fails an episode only
+            above 20 N).
+        meet: fraction of the preset's closure by which the tips have passed each other (about
+            0.6 on the Mia's pinch): the closing hand is checked against the table up to there,
+            since beyond it the tips close on the object rather than further.
+    """
+
+    max_height: float = 0.04
+    preset: str = "pinch"
+    preshape: float = 0.15
+    aims: tuple[float, ...] = (0.5, 0.6)
+    aim_weight: float = -5.0
+    table_clearance: float = 0.002
+    meet: float = 0.6
+
+    def __post_init__(self) -> None:
+        check_range("precision max_height", self.max_height, 0.0, 1.0, unit="m")
+        check_range("precision preshape", self.preshape, 0.0, 0.9)
+        object.__setattr__(self, "aims", tuple(float(a) for a in self.aims))
+        if not self.aims:
+            raise ConfigError("precision aims must hold at least one height fraction; got none")
+        for aim in self.aims:
+            check_range("precision aim", aim, 0.0, 1.0)
+        check_range("precision table_clearance", self.table_clearance, 0.0, 0.05, unit="m")
+        check_range("precision meet", self.meet, self.preshape, 1.0)
+
+    @property
+    def grip(self) -> Grip:
+        """The grip an episode reports when the user takes it."""
+        return Grip("precision", self.preset, self.preshape)
 
 
 class GraspSynthesisApproach:
@@ -82,6 +148,11 @@ class GraspSynthesisApproach:
             GraspConfig` defaults when ``None``).
         name: the approach's name in results (``v2``; ``v2_sweep`` for
             :meth:`~prosthesis_grasp.trajectories.grasps.GraspConfig.with_closing_sweep`).
+        precision: when the user selects a precision grip (``None``: never; every episode's
+            grip is the power grasp): an object at most ``precision.max_height`` tall gets
+            :func:`~prosthesis_grasp.trajectories.grasps.synthesize_precision_grasps`'
+            candidates for the hand pre-shaped to the grip, or the power grasp's where none
+            is feasible (``info["grip"]`` says which).
     """
 
     def __init__(
@@ -90,6 +161,7 @@ class GraspSynthesisApproach:
         control_rate: float = 20.0,
         grasp: GraspConfig | None = None,
         name: str = "v2",
+        precision: PrecisionGrip | None = None,
     ) -> None:
         self.name = name
         config = trajectory or V2_TRAJECTORY
@@ -97,8 +169,11 @@ class GraspSynthesisApproach:
             config = dataclasses.replace(config, pregrasp_distance=V2_TRAJECTORY.pregrasp_distance)
         self.config = dataclasses.replace(config, control_rate=control_rate)
         self.grasp = grasp or GraspConfig()
+        self.precision = precision
         self._hands: dict[str, tuple[HandGeometry, HandPoints]] = {}
+        self._precision_hands: dict[str, tuple[HandGeometry, HandPoints]] = {}
         self._objects: dict[tuple[str, float], tuple[ObjectGeometry, GraspSet]] = {}
+        self._grips: dict[tuple[str, float], Grip] = {}
 
     def _hand(self, ctx: ApproachContext) -> tuple[HandGeometry, HandPoints]:
         """The open hand in the grasp frame and its points in the root frame (subsampled for
@@ -145,22 +220,84 @@ class GraspSynthesisApproach:
                 com=spec.com,
             )
             pregrasp = float(max(self.config.pregrasp_distance or (0.08,)))
-            key = _cache_key(ctx, hand, self.grasp, pregrasp, geometry.friction)
-            cached_candidates = _load_candidates(key)
-            if cached_candidates is not None:
-                candidates = rescored(cached_candidates, self.grasp)
+            grip, candidates = POWER_GRIP, self._precision_candidates(ctx, geometry, pregrasp)
+            if candidates:
+                assert self.precision is not None  # _precision_candidates found some
+                grip = self.precision.grip
             else:
-                candidates = synthesize_grasps(
-                    geometry,
-                    hand,
-                    self.grasp,
-                    table_height=ctx.table_height,
-                    pregrasp_distance=pregrasp,
-                )
-                _save_candidates(key, candidates)
+                key = _cache_key(ctx, hand, self.grasp, pregrasp, geometry.friction)
+                cached_candidates = _load_candidates(key)
+                if cached_candidates is not None:
+                    candidates = rescored(cached_candidates, self.grasp)
+                else:
+                    candidates = synthesize_grasps(
+                        geometry,
+                        hand,
+                        self.grasp,
+                        table_height=ctx.table_height,
+                        pregrasp_distance=pregrasp,
+                    )
+                    _save_candidates(key, candidates)
             cached = (geometry, GraspSet.of(candidates))
             self._objects[ctx.key] = cached
+            self._grips[ctx.key] = grip
         return cached
+
+    def _precision_candidates(
+        self, ctx: ApproachContext, geometry: ObjectGeometry, pregrasp: float
+    ) -> list[GraspCandidate]:
+        """The precision grip's candidates when the user selects it for this object (at most
+        ``precision.max_height`` tall), cached like the power grasp's; empty otherwise, or
+        when no pose of the pre-shaped hand is feasible (an object too wide for its tips)."""
+        grip = self.precision
+        low, high = geometry.bounds[:, 2]
+        if grip is None or float(high - low) > grip.max_height:
+            return []
+        hand, _ = self._precision_hand(ctx, grip)
+        # Scored by the aim alone (the power grasp's weights were fitted on power grasps); the
+        # start's bearing and the choice noise pick among the feasible poses.
+        config = dataclasses.replace(
+            self.grasp,
+            weights=(("aim_fraction", grip.aim_weight),),
+            min_table_clearance=grip.table_clearance,
+        )
+        key = _cache_key(
+            ctx, hand, config, pregrasp, geometry.friction, variant=f"precision {grip!r}"
+        )
+        candidates = _load_candidates(key)
+        if candidates is None:
+            candidates = synthesize_precision_grasps(
+                geometry,
+                hand,
+                config,
+                aims=grip.aims,
+                table_height=ctx.table_height,
+                pregrasp_distance=pregrasp,
+            )
+            _save_candidates(key, candidates)
+        if not candidates:
+            logger.info(
+                "%s: no feasible precision grip for the pre-shaped hand; the user takes the "
+                "power grasp",
+                ctx.key[0],
+            )
+        return candidates
+
+    def _precision_hand(
+        self, ctx: ApproachContext, grip: PrecisionGrip
+    ) -> tuple[HandGeometry, HandPoints]:
+        """The hand pre-shaped to ``grip`` (grasp frame) with the pinch's sweep from there,
+        and its points in the root frame, once per hand."""
+        cached = self._precision_hands.get(ctx.hand.name)
+        if cached is None:
+            cached = _preshaped_hand(ctx, grip, self.grasp.path_points)
+            self._precision_hands[ctx.hand.name] = cached
+        return cached
+
+    def grip(self, ctx: ApproachContext) -> Grip:
+        """The grip the user takes on this object (and scale)."""
+        self._object(ctx)
+        return self._grips[ctx.key]
 
     def candidates(self, ctx: ApproachContext) -> list[GraspCandidate]:
         """The object's feasible candidates, best first (computed once per object and scale)."""
@@ -168,8 +305,12 @@ class GraspSynthesisApproach:
 
     def sample(self, ctx: ApproachContext, rng: np.random.Generator) -> ApproachPlan:
         """Choose a grasp that suits a dome start and sample a clear reach to it."""
-        _, hand_points = self._hand(ctx)
         geometry, candidates = self._object(ctx)
+        grip = self._grips[ctx.key]
+        if grip is POWER_GRIP or self.precision is None:
+            _, hand_points = self._hand(ctx)
+        else:
+            _, hand_points = self._precision_hand(ctx, self.precision)
         result = sample_grasp_trajectory(
             candidates,
             geometry,
@@ -186,7 +327,7 @@ class GraspSynthesisApproach:
             "approach_resamples": result.resamples,
             "grasp": result.candidate.describe(),
         }
-        return ApproachPlan(result.trajectory, info)
+        return ApproachPlan(result.trajectory, info, grip)
 
 
 #: Bumped whenever the synthesis changes what it computes, so cached candidates are recomputed.
@@ -207,10 +348,16 @@ def _file_digest(path: Path) -> str:
 
 
 def _cache_key(
-    ctx: ApproachContext, hand: HandGeometry, grasp: GraspConfig, pregrasp: float, friction: float
+    ctx: ApproachContext,
+    hand: HandGeometry,
+    grasp: GraspConfig,
+    pregrasp: float,
+    friction: float,
+    variant: str = "",
 ) -> str:
     """A digest of everything the candidates depend on: the object's files and scale, the
-    hand's points, the configuration, the table and the code's version."""
+    hand's points, the configuration, the table, the code's version and the candidate family
+    (``variant``: empty for the power grasp's, so that their keys stay what they were)."""
     spec = ctx.object_spec
     digest = hashlib.sha256()
     for part in (
@@ -223,6 +370,7 @@ def _cache_key(
         ctx.hand.name,
         repr(grasp.synthesis_key()),
         repr((pregrasp, float(friction), float(ctx.table_height))),
+        *((variant,) if variant else ()),
     ):
         digest.update(part.encode())
     arrays = [hand.points, hand.closing_points, hand.thumb_tip, hand.finger_tip]
@@ -354,6 +502,83 @@ def _closing_sweep(ctx: ApproachContext) -> ClosingSweep | None:
         data.qpos[:] = saved
         mujoco.mj_forward(model, data)
     return ClosingSweep(np.array(_SWEEP_FRACTIONS), np.stack(thumb), np.stack(fingers))
+
+
+#: Postures of the precision grip's sweep, from the pre-shape to the preset closed.
+_PRECISION_SWEEP_STEPS = 8
+
+
+def _preshaped_hand(
+    ctx: ApproachContext, grip: PrecisionGrip, path_points: int
+) -> tuple[HandGeometry, HandPoints]:
+    """The hand pre-shaped to ``grip.preshape`` of ``grip.preset``: its shells and tips (grasp
+    frame), the closing sweep of the thumb and the other digits from there to the preset
+    closed (fractions of the closure beyond the pre-shape), the postures up to ``grip.meet``
+    as its closing points (checked against the table), the gap between the tips as its
+    aperture; and its shells in the root frame for the path checks. ``ctx.data``'s joint
+    positions are restored afterwards.
+
+    Raises:
+        ModelError: the hand has no ``grip.preset``, or no thumb or index tip site.
+    """
+    from prosthesis_grasp.hands import MotorModel
+
+    hand, model, data, scene = ctx.hand, ctx.scene.model, ctx.data, ctx.scene
+    if grip.preset not in hand.presets or "thumb" not in hand.finger_links:
+        raise ModelError(
+            f"a precision grip needs the {grip.preset!r} preset and a thumb on hand "
+            f"{hand.name!r}; its presets are: {', '.join(sorted(hand.presets))}"
+        )
+    motors = MotorModel(hand)
+    closed = motors.range_closure(grip.preset)
+    tips = {s.name: s for s in hand.tip_sites}
+    thumb_site, finger_site = _tip(tips, "thumb"), _tip(tips, "index")
+    root = model.body(scene.prefix + hand.links[0].name).id
+    thumb_bodies = [model.body(scene.prefix + link).id for link in hand.finger_links["thumb"]]
+    finger_bodies = [
+        model.body(scene.prefix + link).id
+        for group, links in hand.finger_links.items()
+        if group != "thumb"
+        for link in links
+    ]
+    grasp_inverse = hand.grasp_site.pose.inverse()
+    saved = data.qpos.copy()
+
+    def pose(fraction: float) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        for joint, value in motors.joint_targets(fraction * closed).items():
+            data.qpos[model.joint(scene.prefix + joint).qposadr[0]] = value
+        return hand_shell_points(model, data, scene, hand)  # runs mj_forward
+
+    def site(name: str) -> NDArray[np.float64]:
+        r_root, p_root = data.xmat[root].reshape(3, 3), data.xpos[root]
+        world = data.site_xpos[model.site(scene.prefix + name).id]
+        return grasp_inverse.apply(((world - p_root) @ r_root)[None])[0]
+
+    try:
+        root_points, _ = pose(grip.preshape)
+        thumb_tip, finger_tip = site(thumb_site), site(finger_site)
+        steps = np.arange(1, _PRECISION_SWEEP_STEPS + 1) / _PRECISION_SWEEP_STEPS
+        thumb, fingers, closing = [], [], []
+        for step in steps:
+            fraction = grip.preshape + (1.0 - grip.preshape) * float(step)
+            points, bodies = pose(fraction)
+            points = grasp_inverse.apply(points)
+            thumb.append(_even_subsample(points[np.isin(bodies, thumb_bodies)], _SWEEP_POINTS))
+            fingers.append(_even_subsample(points[np.isin(bodies, finger_bodies)], _SWEEP_POINTS))
+            if fraction <= grip.meet + 1e-9:
+                closing.append(points)
+    finally:
+        data.qpos[:] = saved
+        mujoco.mj_forward(model, data)
+    geometry = HandGeometry(
+        points=grasp_inverse.apply(root_points),
+        thumb_tip=thumb_tip,
+        finger_tip=finger_tip,
+        aperture=float(np.linalg.norm(thumb_tip - finger_tip)),
+        closing_points=np.vstack(closing) if closing else np.empty((0, 3)),
+        sweep=ClosingSweep(steps, np.stack(thumb), np.stack(fingers)),
+    )
+    return geometry, HandPoints.of(root_points, path_points)
 
 
 def _tip(tips: dict[str, Any], finger: str) -> str:

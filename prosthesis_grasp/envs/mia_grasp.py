@@ -36,8 +36,10 @@ from prosthesis_grasp._checks import as_array, check_choice, check_range
 from prosthesis_grasp.emg import EmgTrigger
 from prosthesis_grasp.envs.approach import (
     DEFAULT_TRAJECTORY,
+    POWER_GRIP,
     Approach,
     ApproachContext,
+    Grip,
     make_approach,
 )
 from prosthesis_grasp.envs.contacts import ContactReader, Contacts
@@ -266,7 +268,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
     ``success``, ``sparse_reward``, ``randomization``, ``trajectory``, ``approach``
     (``v2``: grasp synthesis, :mod:`~prosthesis_grasp.envs.approach_v2`; ``v2_sweep``: its
     larger candidate set; ``v2_dense``: v2 with every hand point checked along the path;
-    ``seed004``: the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
+    ``v2_grip``: v2_sweep with a precision grip on objects at most 4 cm tall; ``seed004``: the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
     (``rigid``; ``human``: a human arm's endpoint impedance, or an
     :class:`~prosthesis_grasp.envs.scene.ArmImpedance`), ``emg``
     (``None``/``"simulated"``), ``autonomy`` (``autonomous``/``confirm``), ``preshape_limit``
@@ -287,7 +289,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
       the thumb and the fingers first meet the object), its paths checked with every point
       of the hand's shells (``GraspConfig.dense_path``); ``v2_dense``: v2's candidates with
       that check. ``task="handover"``: a giver's hand brings the object (outcome
-      ``giver_contact``); the grasp task is unchanged.
+      ``giver_contact``); the grasp task is unchanged. ``v2_grip``: the user selects a
+      precision grip (a pre-shaped pinch, its tips at the object's mid-height) on objects at
+      most 4 cm tall (``info["grip"]``, :attr:`grip`); every other approach reports ``power``.
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its
@@ -458,6 +462,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self._substep_views: tuple[NDArray[np.float64], ...] = ()
         self._last_obs: dict[str, NDArray] | None = None
         self._approach_info: dict[str, Any] = {}
+        self._grip = POWER_GRIP
         # Handover task: control steps the user waits before the approach (static mode), and a
         # view of the giver's mocap position row (set at each reset).
         self._user_delay_steps = 0
@@ -567,6 +572,14 @@ class MiaGraspEnv(gym.Env, EzPickle):
         return self.gate.trigger
 
     @property
+    def grip(self) -> Grip:
+        """The grip the simulated user selected for this episode (``info["grip"]`` names it):
+        the power grasp unless the approach selects a precision grip (``approach="v2_grip"``),
+        as a prosthesis user picks a grip pattern before reaching; the scripted baselines
+        close the grip's preset. Not in the observation (a learned policy does not see it)."""
+        return self._grip
+
+    @property
     def emg_mode(self) -> str | None:
         """The EMG source (``None`` or ``"simulated"``)."""
         return self.gate.emg
@@ -670,7 +683,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
             ),
             rng,
         )
-        self._approach_info = dict(plan.info)
+        self._approach_info = {**plan.info, "grip": plan.grip.name}
+        self._grip = plan.grip
         self.trajectory = plan.trajectory
         self.object_pose = object_pose  # the trajectory's frame in the world
         traj = self.trajectory

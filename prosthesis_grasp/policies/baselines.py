@@ -3,8 +3,10 @@
 Each baseline has SB3's ``predict(observation, state=None, episode_start=None,
 deterministic=False) -> (action, None)`` (the scripted ones are deterministic either way) and
 works on one (unbatched) observation of :class:`~prosthesis_grasp.envs.MiaGraspEnv`. They see
-what the policy sees (the fused cloud and the task vector) plus the hand spec, never the
-simulator's state.
+what the policy sees (the fused cloud and the task vector) plus the hand spec and the grip the
+user selected (``env.grip``: on a real prosthesis the controller knows the selected grip
+pattern), never the simulator's state. A precision grip (``approach="v2_grip"``) overrides each
+baseline's own choice of preset: the hand pre-shapes to it during the reach and closes it.
 
 - :class:`RuleBasedBaseline`, after Dosen et al. and Castro et al. (seed 004 2.3.3.2-3): segment
   the object from the observed cloud (points far from the imagined hand), fit its size and shape
@@ -100,6 +102,20 @@ class _Scripted(_Baseline):
         self.thumb = np.array([m.finger_group == "thumb" for m in self.spec.motors])
         self.closing_steps = 0
         self.last_phase = 1.0
+        self._env = base
+        self._closures: dict[str, NDArray[np.float64]] = {}
+
+    def selected_grip(self) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+        """The user's precision grip, if one is selected this episode (the env's ``grip``):
+        the motor positions it pre-shapes to during the reach and those it closes to; ``None``
+        for the power grasp (the baseline's own preset) or an env without grips."""
+        grip = getattr(self._env, "grip", None)
+        if grip is None or grip.name == "power":
+            return None
+        closed = self._closures.get(grip.preset)
+        if closed is None:
+            closed = self._closures[grip.preset] = self.full_closure(grip.preset)
+        return grip.preshape * closed, closed
 
     def _new_episode(self, obs: dict[str, NDArray]) -> bool:
         """Whether ``obs`` starts a new episode (the approach phase fell back); resets the
@@ -163,9 +179,10 @@ class CloseAtGoalBaseline(_Scripted):
 
     def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
         self._new_episode(observation)
+        hold, target = self.selected_grip() or (self.open, self.target)
         if float(observation["task"][1]) <= 0.0:
-            return self._close(observation, self.target)
-        return self._towards(observation, self.open)
+            return self._close(observation, target)
+        return self._towards(observation, hold)
 
 
 class RandomBaseline(_Baseline):
@@ -234,6 +251,7 @@ class RuleBasedBaseline(_Scripted):
     def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
         if self._new_episode(observation):
             self.closing = None
+        grip = self.selected_grip()
         if self.closing is None:
             points = self.object_points(observation)
             near = bool(len(points)) and (
@@ -242,10 +260,10 @@ class RuleBasedBaseline(_Scripted):
             if len(points) >= MIN_OBJECT_POINTS:
                 self.preset = self.classify(points)
             if near or float(observation["task"][1]) <= 0.0:
-                self.closing = self.full_closure(self.preset)
+                self.closing = self.full_closure(self.preset) if grip is None else grip[1]
         if self.closing is not None:
             return self._close(observation, self.closing)
-        return self._towards(observation, np.zeros(len(self.low)))
+        return self._towards(observation, np.zeros(len(self.low)) if grip is None else grip[0])
 
 
 #: Baselines by name: each a callable ``(env) -> baseline``.

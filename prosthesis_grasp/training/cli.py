@@ -399,7 +399,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     evaluate.add_argument(
         "--approach",
         default=None,
-        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense or seed004",
+        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense, v2_grip (a "
+        "precision grip on low objects) or seed004",
     )
     evaluate.add_argument("--arm", default=None, help="rigid (default) or human (compliant)")
     evaluate.add_argument(

@@ -158,12 +158,14 @@ __all__ = [
     "HandGeometry",
     "HandPoints",
     "ObjectGeometry",
+    "footprint_axes",
     "grasp_rotation",
     "path_clearance",
     "rank_candidates",
     "rescored",
     "sample_grasp_trajectory",
     "synthesize_grasps",
+    "synthesize_precision_grasps",
 ]
 
 
@@ -971,6 +973,103 @@ def synthesize_grasps(
             "the table; using the %d least-bad (worst margin %.1f mm)",
             cfg.min_object_clearance * 1e3, cfg.min_table_clearance * 1e3, len(out), best * 1e3,
         )  # fmt: skip
+    return rank_candidates(out)
+
+
+#: The precision grip's rotations searched: approach elevations (rad above the horizontal) ...
+PRECISION_ELEVATIONS = tuple(float(e) for e in np.linspace(0.3, math.pi / 2, 14))
+#: ... and bearings and rolls, each this many evenly over the full circle (10 degrees apart).
+PRECISION_TURNS = 36
+#: Largest vertical component of the unit line from the thumb tip to the index tip: the two
+#: tips close at one height, low on the object (about 8 degrees off level).
+PRECISION_LEVEL = 0.15
+#: Least alignment (|cos|) of that line with the footprint's narrow horizontal axis: the tips
+#: close across the object's narrow side.
+PRECISION_ACROSS = 0.85
+
+
+def footprint_axes(obj: ObjectGeometry) -> tuple[NDArray[np.float64], float]:
+    """The footprint's narrow horizontal axis (unit, object frame) and the object's width
+    along it (m, the extent of its visual surface points), from the principal axes of the
+    support polygon's points (a round footprint gives either axis)."""
+    footprint = obj.footprint
+    if len(footprint) < 3:
+        footprint = obj.surface_points[:, :2]
+    _, vectors = np.linalg.eigh(np.cov((footprint - footprint.mean(axis=0)).T))
+    narrow = np.array([vectors[0, 0], vectors[1, 0], 0.0])
+    along = obj.surface_points @ narrow
+    return narrow, float(along.max() - along.min())
+
+
+def synthesize_precision_grasps(
+    obj: ObjectGeometry,
+    hand: HandGeometry,
+    config: GraspConfig | None = None,
+    *,
+    aims: Sequence[float] = (0.5,),
+    table_height: float = 0.0,
+    pregrasp_distance: float = 0.08,
+) -> list[GraspCandidate]:
+    """Every feasible candidate of a precision grip on a low or small object, best first.
+
+    ``hand`` is the hand pre-shaped for the grip (its thumb and index tips part-way to the
+    pinch, its sweep the pinch's closing from there). Each candidate puts the midpoint between
+    the two tips on the object's vertical axis at one of ``aims`` of its height, with the line
+    between the tips level (:data:`PRECISION_LEVEL`) and across the footprint's narrow axis
+    (:data:`PRECISION_ACROSS`), over :data:`PRECISION_ELEVATIONS` and :data:`PRECISION_TURNS`
+    bearings and rolls: the tips then close on the object's sides near its middle, where a
+    power grasp's fingers (the Mia's thumb stands 82 mm ahead of its grasp site when open) pass
+    over an object less than about 4 cm tall. The clearances of the straight final segment,
+    the dense swept check and the width against the pre-shaped tips' gap are
+    :func:`synthesize_grasps`' (``config``'s thresholds); a candidate both of whose digits do
+    not reach the object in the sweep is dropped. Scored with ``config``'s weights (all
+    ``0.0`` with ``weights=()``: the start's bearing and the choice noise pick among them).
+
+    Returns:
+        The candidates (empty when no pose keeps the hand clear: the object is too wide for
+        the pre-shaped tips, or too low for them above the table).
+    """
+    cfg = GraspConfig() if config is None else config
+    for aim in aims:
+        check_range("precision aim", aim, 0.0, 1.0)
+    low, high = obj.bounds[:, 2]
+    centre = obj.bounds[:, :2].mean(axis=0)
+    narrow, _ = footprint_axes(obj)
+    midpoint = 0.5 * (hand.thumb_tip + hand.finger_tip)
+    line = hand.closing_axis
+    points = hand.subsampled(cfg.path_points)
+    dense = hand.points if cfg.dense_path else None
+    fingers = points[:, 2] > hand.palm_depth
+    turns = np.arange(PRECISION_TURNS) * (2.0 * math.pi / PRECISION_TURNS)
+    out: list[GraspCandidate] = []
+    rotations = []
+    for elevation in PRECISION_ELEVATIONS:
+        for azimuth in turns:
+            for roll in turns - math.pi:
+                rotation = grasp_rotation(float(azimuth), elevation, float(roll))
+                across = rotation @ line
+                if abs(across[2]) <= PRECISION_LEVEL and abs(across @ narrow) >= PRECISION_ACROSS:
+                    rotations.append((float(azimuth), elevation, float(roll), rotation))
+    for aim in aims:
+        target = np.array([centre[0], centre[1], low + aim * (high - low)])
+        for azimuth, elevation, roll, rotation in rotations:
+            goal = target - rotation @ midpoint
+            # Cheapest first: the pre-shaped hand at the goal above the table.
+            if float((points @ rotation.T)[:, 2].min() + goal[2]) - table_height < (
+                cfg.min_table_clearance
+            ):
+                continue
+            c = _candidate(
+                obj, hand, cfg, points, dense, fingers, line, table_height,
+                pregrasp_distance, float(azimuth), elevation, aim, float(roll), rotation,
+                goal, target, 0.0, 0.0, False,
+            )  # fmt: skip
+            if c is None or not c.features["feasible"]:
+                continue
+            if max(c.features["thumb_reach"], c.features["finger_reach"]) >= SWEEP_NEVER:
+                continue
+            c.features["precision"] = 1.0
+            out.append(c)
     return rank_candidates(out)
 
 

@@ -61,11 +61,16 @@ class Layout:
         self.rng = np.random.default_rng(0)
         self.step_s: list[float] = []  # wall per vec step, one entry per round
         self.driver_cpu_s: list[float] = []  # driver CPU per vec step
-        # The first reset on each object compiles its scene and grasp candidates (0.1-0.4 s),
-        # which a long run pays once per object and env; warm them so that the rounds time the
-        # steady state (otherwise a lockstep vector waits for whichever env is compiling).
+        # The first reset on each (object, scale) compiles its scene and reads its grasp
+        # candidates (0.1-0.4 s), which a long run pays once per object, scale and env; warm
+        # every scale the env draws from, so that the rounds time the steady state (a lockstep
+        # vector otherwise waits for whichever env is compiling; warming one scale per object
+        # left two thirds of the scenes to the rounds: 2 subprocesses measured 0.61-0.63 of two
+        # single ones against 0.76-0.85 with every scale warm).
+        (scales,) = {tuple(r.scales) for r in venv.get_attr("randomization")}
         for name in WARM_OBJECTS:
-            venv.env_method("reset", options={"object": name})
+            for scale in scales:
+                venv.env_method("reset", options={"object": name, "scale": scale})
         venv.seed(0)
         venv.reset()
 

@@ -469,6 +469,19 @@ _SWEEP_FRACTIONS = tuple((k + 1) / 8 for k in range(8))
 _SWEEP_POINTS = 64
 
 
+def _digit_bodies(ctx: ApproachContext) -> tuple[list[int], list[int]]:
+    """The body ids of the thumb's links and of every other digit's."""
+    model, scene, links = ctx.scene.model, ctx.scene, ctx.hand.finger_links
+    thumb = [model.body(scene.prefix + link).id for link in links["thumb"]]
+    others = [
+        model.body(scene.prefix + link).id
+        for group, names in links.items()
+        if group != "thumb"
+        for link in names
+    ]
+    return thumb, others
+
+
 def _closing_sweep(ctx: ApproachContext) -> ClosingSweep | None:
     """The thumb's and the other digits' shell points (grasp frame) on the way to the closing
     preset closed as far as the motors go; ``ctx.data``'s joint positions are restored
@@ -480,13 +493,7 @@ def _closing_sweep(ctx: ApproachContext) -> ClosingSweep | None:
         return None
     motors = MotorModel(hand)
     closed = motors.range_closure(_CLOSING_PRESET)
-    thumb_bodies = [model.body(scene.prefix + link).id for link in hand.finger_links["thumb"]]
-    finger_bodies = [
-        model.body(scene.prefix + link).id
-        for group, links in hand.finger_links.items()
-        if group != "thumb"
-        for link in links
-    ]
+    thumb_bodies, finger_bodies = _digit_bodies(ctx)
     grasp_inverse = hand.grasp_site.pose.inverse()
     saved = data.qpos.copy()
     thumb, fingers = [], []
@@ -534,13 +541,7 @@ def _preshaped_hand(
     tips = {s.name: s for s in hand.tip_sites}
     thumb_site, finger_site = _tip(tips, "thumb"), _tip(tips, "index")
     root = model.body(scene.prefix + hand.links[0].name).id
-    thumb_bodies = [model.body(scene.prefix + link).id for link in hand.finger_links["thumb"]]
-    finger_bodies = [
-        model.body(scene.prefix + link).id
-        for group, links in hand.finger_links.items()
-        if group != "thumb"
-        for link in links
-    ]
+    thumb_bodies, finger_bodies = _digit_bodies(ctx)
     grasp_inverse = hand.grasp_site.pose.inverse()
     saved = data.qpos.copy()
 

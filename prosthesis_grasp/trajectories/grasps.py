@@ -981,7 +981,7 @@ PRECISION_ELEVATIONS = tuple(float(e) for e in np.linspace(0.3, math.pi / 2, 14)
 #: ... and bearings and rolls, each this many evenly over the full circle (10 degrees apart).
 PRECISION_TURNS = 36
 #: Largest vertical component of the unit line from the thumb tip to the index tip: the two
-#: tips close at one height, low on the object (about 8 degrees off level).
+#: tips close at one height, low on the object (at most about 9 degrees off level).
 PRECISION_LEVEL = 0.15
 #: Least alignment (|cos|) of that line with the footprint's narrow horizontal axis: the tips
 #: close across the object's narrow side.

@@ -53,6 +53,10 @@ def test_grip_and_precision_grip_refuse_bad_values() -> None:
             "precision meet must lie in [0.3, 1]; got 0.2",
         ),
         (
+            lambda: PrecisionGrip(max_width=-0.01),
+            "precision max_width must lie in [0, 1] m; got -0.01",
+        ),
+        (
             lambda: PrecisionGrip(table_clearance=-0.001),
             "precision table_clearance must lie in [0, 0.05] m; got -0.001",
         ),
@@ -77,6 +81,21 @@ def test_a_low_object_gets_the_precision_grip_and_a_tall_one_the_power_grasp() -
     other = pg.make_env("mia_grasp", approach="v2", objects=[LOW])
     _, info = other.reset(seed=0, options={"object": LOW, "scale": 1.0})
     assert info["grip"] == "power" and other.unwrapped.grip == POWER_GRIP
+
+
+def test_a_thin_short_object_gets_the_precision_grip_and_a_thin_tall_one_the_power_grasp() -> None:
+    """cylinder_10 (19 mm across, 67 mm tall, 15 g) is pushed away by the power grasp's
+    fingers; cylinder_00 (22 x 158 mm) is caught along its height."""
+    env = pg.make_env("mia_grasp", approach="v2_grip", objects=["cylinder_10", "cylinder_00"])
+    _, info = env.reset(seed=0, options={"object": "cylinder_10", "scale": 1.0})
+    assert info["grip"] == "precision"
+    _, info = env.reset(seed=0, options={"object": "cylinder_00", "scale": 1.0})
+    assert info["grip"] == "power"
+    # Without the thin rule the short cylinder keeps the power grasp too.
+    approach = GraspSynthesisApproach(name="low only", precision=PrecisionGrip(max_width=0.0))
+    low_only = pg.make_env("mia_grasp", approach=approach, objects=["cylinder_10"])
+    _, info = low_only.reset(seed=0, options={"object": "cylinder_10", "scale": 1.0})
+    assert info["grip"] == "power"
 
 
 def test_precision_candidates_close_the_tips_level_across_the_middle() -> None:

@@ -308,7 +308,8 @@ APPROACHES: dict[str, Callable[[TrajectoryConfig | None, float], Approach]] = {
     "v2_sweep": _grasp_synthesis_sweep,
     # v2's candidates with every hand point checked along the path (GraspConfig.dense_path).
     "v2_dense": _grasp_synthesis_dense,
-    # v2_sweep, and a precision grip (pre-shaped pinch) on objects at most 4 cm tall.
+    # v2_sweep, and a precision grip (pre-shaped pinch) on objects at most 4 cm tall, or at most
+    # 3 cm across and 10 cm tall.
     "v2_grip": _grasp_synthesis_grip,
 }
 

@@ -55,6 +55,7 @@ from prosthesis_grasp.trajectories.grasps import (
     HandPoints,
     ObjectGeometry,
     _even_subsample,
+    footprint_axes,
     rescored,
     sample_grasp_trajectory,
     synthesize_grasps,
@@ -76,7 +77,7 @@ V2_TRAJECTORY = dataclasses.replace(DEFAULT_TRAJECTORY, pregrasp_distance=(0.06,
 @dataclasses.dataclass(frozen=True)
 class PrecisionGrip:
     """When the simulated user selects a precision grip (:class:`~prosthesis_grasp.envs.
-    approach.Grip`), and how the hand takes it.
+    approach.Grip`), and how the hand takes it: on low objects, and on thin short ones.
 
     A power grasp from the open Mia cannot hold an object less than about 4 cm tall: its open
     thumb stands 82 mm ahead of the grasp site, so wherever the open hand clears the table the
@@ -90,6 +91,13 @@ class PrecisionGrip:
     Attributes:
         max_height: objects at most this tall (m) get the grip (the seen objects' limit of the
             power grasp, above).
+        max_width: so do objects at most this wide across their footprint's narrow axis (m)
+            and at most ``max_thin_height`` tall: a thin, light cylinder is pushed away by the
+            power grasp's faster fingers before the thumb meets it (seen cylinder_08 and
+            cylinder_10, 19 mm across, 53 and 67 mm tall, 10-15 g: 0 of 16 with the power
+            grasp, 8 of 16 with the precision grip on the same seeds) ...
+        max_thin_height: ... while a tall one is caught along its height (cylinder_00, 22 x 158
+            mm: 8 of 8 with the power grasp, 4 of 8 with the precision grip).
         preset: the hand preset the tips close (``pinch``: thumb and index, the others open).
         preshape: fraction of the preset's closure the hand takes during the reach (the tips
             part to about the object's width: 0.15 of the Mia's pinch leaves the thumb and
@@ -111,6 +119,8 @@ class PrecisionGrip:
     """
 
     max_height: float = 0.04
+    max_width: float = 0.03
+    max_thin_height: float = 0.1
     preset: str = "pinch"
     preshape: float = 0.15
     aims: tuple[float, ...] = (0.5, 0.6)
@@ -120,6 +130,8 @@ class PrecisionGrip:
 
     def __post_init__(self) -> None:
         check_range("precision max_height", self.max_height, 0.0, 1.0, unit="m")
+        check_range("precision max_width", self.max_width, 0.0, 1.0, unit="m")
+        check_range("precision max_thin_height", self.max_thin_height, 0.0, 1.0, unit="m")
         check_range("precision preshape", self.preshape, 0.0, 0.9)
         object.__setattr__(self, "aims", tuple(float(a) for a in self.aims))
         if not self.aims:
@@ -246,12 +258,12 @@ class GraspSynthesisApproach:
     def _precision_candidates(
         self, ctx: ApproachContext, geometry: ObjectGeometry, pregrasp: float
     ) -> list[GraspCandidate]:
-        """The precision grip's candidates when the user selects it for this object (at most
-        ``precision.max_height`` tall), cached like the power grasp's; empty otherwise, or
-        when no pose of the pre-shaped hand is feasible (an object too wide for its tips)."""
+        """The precision grip's candidates when the user selects it for this object (low, or
+        thin and short: :class:`PrecisionGrip`), cached like the power grasp's; empty
+        otherwise, or when no pose of the pre-shaped hand is feasible (an object too wide for
+        its tips)."""
         grip = self.precision
-        low, high = geometry.bounds[:, 2]
-        if grip is None or float(high - low) > grip.max_height:
+        if grip is None or not _wants_precision(geometry, grip):
             return []
         hand, _ = self._precision_hand(ctx, grip)
         # Scored by the aim alone (the power grasp's weights were fitted on power grasps); the
@@ -509,6 +521,17 @@ def _closing_sweep(ctx: ApproachContext) -> ClosingSweep | None:
         data.qpos[:] = saved
         mujoco.mj_forward(model, data)
     return ClosingSweep(np.array(_SWEEP_FRACTIONS), np.stack(thumb), np.stack(fingers))
+
+
+def _wants_precision(geometry: ObjectGeometry, grip: PrecisionGrip) -> bool:
+    """Whether the user selects ``grip`` for this object: at most ``grip.max_height`` tall, or
+    at most ``grip.max_width`` across its footprint's narrow axis and ``grip.max_thin_height``
+    tall."""
+    low, high = geometry.bounds[:, 2]
+    height = float(high - low)
+    if height <= grip.max_height:
+        return True
+    return height <= grip.max_thin_height and footprint_axes(geometry)[1] <= grip.max_width
 
 
 #: Postures of the precision grip's sweep, from the pre-shape to the preset closed.

@@ -1,8 +1,9 @@
 """Tests of the precision grip (``approach="v2_grip"``): the simulated user selects a pre-shaped
-pinch for objects at most 4 cm tall, the synthesis places the tips' midpoint at the object's
-mid-height with the line between them level and across its narrow side, and the scripted
-baselines pre-shape to it during the reach and close it. A power grasp from the open Mia cannot
-hold such objects (issue 16: 5 of 64 episodes on the seen low or thin objects)."""
+pinch for objects at most 4 cm tall (or thin and short), the synthesis places the tips' midpoint
+at the object's mid-height with the line between them level and across its narrow side, and the
+scripted baselines pre-shape to it during the reach and close it. A power grasp from the open
+Mia cannot hold such objects (close_at_goal with v2_sweep: 5 of 64 episodes on the seen objects
+at most 35 mm tall or 30 mm across)."""
 
 from __future__ import annotations
 

@@ -268,7 +268,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
     ``success``, ``sparse_reward``, ``randomization``, ``trajectory``, ``approach``
     (``v2``: grasp synthesis, :mod:`~prosthesis_grasp.envs.approach_v2`; ``v2_sweep``: its
     larger candidate set; ``v2_dense``: v2 with every hand point checked along the path;
-    ``v2_grip``: v2_sweep with a precision grip on objects at most 4 cm tall; ``seed004``: the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
+    ``v2_grip``: v2_sweep with a precision grip on low or thin short objects; ``seed004``:
+    the report's rule; or an :class:`~prosthesis_grasp.envs.approach.Approach`), ``arm``
     (``rigid``; ``human``: a human arm's endpoint impedance, or an
     :class:`~prosthesis_grasp.envs.scene.ArmImpedance`), ``emg``
     (``None``/``"simulated"``), ``autonomy`` (``autonomous``/``confirm``), ``preshape_limit``
@@ -291,7 +292,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
       that check. ``task="handover"``: a giver's hand brings the object (outcome
       ``giver_contact``); the grasp task is unchanged. ``v2_grip``: the user selects a
       precision grip (a pre-shaped pinch, its tips at the object's mid-height) on objects at
-      most 4 cm tall (``info["grip"]``, :attr:`grip`); every other approach reports ``power``.
+      most 4 cm tall, or at most 3 cm across and 10 cm tall (``info["grip"]``, :attr:`grip`);
+      every other approach reports ``power``.
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its

@@ -168,7 +168,8 @@ class _Scripted(_Baseline):
 
 
 class CloseAtGoalBaseline(_Scripted):
-    """Open until the approach's goal, then close the cylindrical grasp fully."""
+    """Open until the approach's goal, then close the cylindrical grasp fully (with a precision
+    grip selected by the user: pre-shaped to it, then its preset closed)."""
 
     def __init__(
         self, env: gym.Env, preset: str = "cylindrical", thumb_lead: float = THUMB_LEAD

@@ -112,7 +112,8 @@ def physics(
 def penetrations(
     objects: list[str], approaches: int, names: tuple[str, ...] = _APPROACHES
 ) -> dict[str, tuple[int, int]]:
-    """Planned approaches per approach whose open hand enters the object before the goal."""
+    """Planned approaches per approach whose open hand (pre-shaped for a precision grip) enters
+    the object before the goal."""
     catalog = Catalog.load()
     out: dict[str, tuple[int, int]] = {}
     for approach in names:
@@ -137,8 +138,13 @@ def penetrations(
                         friction=0.4, com=spec.com,
                     )  # fmt: skip
                 trajectory = u.trajectory
+                hand = points
+                if info.get("grip") == "precision":
+                    # The hand pre-shapes to the grip as the reach starts: its own shells
+                    # (the approach's pre-shaped hand, root frame; bench only).
+                    hand = next(iter(u.approach._precision_hands.values()))[1].source
                 clearance, _ = path_clearance(
-                    trajectory, points, geometry[key], until=float(trajectory.events["goal"])
+                    trajectory, hand, geometry[key], until=float(trajectory.events["goal"])
                 )
                 hits += clearance < -_PENETRATION
                 n += 1

@@ -8,6 +8,8 @@ import logging
 import os
 from pathlib import Path
 
+from prosthesis_grasp.training.cli import add_scenario_options
+
 __all__ = ["register"]
 
 #: Default worker processes, as ``eval``'s: two, or one on a one-core machine.
@@ -79,20 +81,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     record.add_argument("--split", default="seen", help="seen or unseen objects (default seen)")
     record.add_argument("--split-kind", default=None, help="instance or category split")
-    record.add_argument(
-        "--approach",
-        default=None,
-        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense, v2_grip (a "
-        "precision grip on low objects) or seed004",
-    )
-    record.add_argument(
-        "--task",
-        default=None,
-        help="grasp (default: the object on the table) or handover (a giver brings it)",
-    )
-    record.add_argument(
-        "--handover", default=None, help="with --task handover: static (default) or dynamic"
-    )
+    add_scenario_options(record)
     record.add_argument(
         "--objects",
         type=_names,

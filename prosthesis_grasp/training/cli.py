@@ -254,6 +254,26 @@ def _names(text: str) -> list[str]:
     return [v.strip() for v in text.split(",") if v.strip()]
 
 
+def add_scenario_options(parser: argparse.ArgumentParser) -> None:
+    """``--approach``, ``--task`` and ``--handover``: what the simulated user does, for every
+    command that runs episodes of the env (``eval``, ``record``); each ``None`` when not given
+    (the env's default)."""
+    parser.add_argument(
+        "--approach",
+        default=None,
+        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense, v2_grip (a "
+        "precision grip on low objects) or seed004",
+    )
+    parser.add_argument(
+        "--task",
+        default=None,
+        help="grasp (default: the object on the table) or handover (a giver brings it)",
+    )
+    parser.add_argument(
+        "--handover", default=None, help="with --task handover: static (default) or dynamic"
+    )
+
+
 def _add_ray_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--ray",
@@ -396,21 +416,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     evaluate.add_argument("--emg", default=None, help="EMG trigger (simulated)")
     evaluate.add_argument("--autonomy", default=None, help="autonomous or confirm")
     evaluate.add_argument("--split-kind", default=None, help="instance or category split")
-    evaluate.add_argument(
-        "--approach",
-        default=None,
-        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense, v2_grip (a "
-        "precision grip on low objects) or seed004",
-    )
+    add_scenario_options(evaluate)
     evaluate.add_argument("--arm", default=None, help="rigid (default) or human (compliant)")
-    evaluate.add_argument(
-        "--task",
-        default=None,
-        help="grasp (default: the object on the table) or handover (a giver brings it)",
-    )
-    evaluate.add_argument(
-        "--handover", default=None, help="with --task handover: static (default) or dynamic"
-    )
     evaluate.set_defaults(handler=_eval)
 
     sweep = subparsers.add_parser(

@@ -6,14 +6,13 @@ lets a thin digit through (issue 16: v2_sweep's thumb met the mugs before the go
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import itertools
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
+from _sampler_golden import golden
 
 from prosthesis_grasp.trajectories import Trajectory
 from prosthesis_grasp.trajectories.grasps import (
@@ -29,8 +28,6 @@ from prosthesis_grasp.trajectories.grasps import (
     synthesize_grasps,
 )
 from prosthesis_grasp.transforms import Pose, matrix_to_quat, quat_to_matrix
-
-DATA = Path(__file__).parent / "data"
 
 
 def _box_mesh(size, centre) -> trimesh.Trimesh:
@@ -179,14 +176,6 @@ def test_a_thumb_point_between_samples_before_the_pregrasp_is_caught() -> None:
     assert not _dense_path_hits(waiting, points, obj, sphere, 0.75, 0.002)
 
 
-def _golden():
-    spec = importlib.util.spec_from_file_location("golden", DATA / "make_sampler_golden.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def _closest_in_window(result, points: np.ndarray, obj: ObjectGeometry, window: float) -> float:
     """The least clearance of every point over the reach's last ``window`` s before the
     pre-grasp pose, at 20 poses per sample interval."""
@@ -211,7 +200,6 @@ def test_sampled_reaches_with_the_dense_check_keep_every_point_clear(seed: int) 
     a 2 cm margin: on these seeds the subsample's reach brings a left-out point within the
     margin in the last 0.25 s before the pre-grasp; the dense check resamples it, and its
     reach keeps every point clear (to within a voxel's diagonal)."""
-    golden = _golden()
     obj, points, grasps, config, frame, grasp = golden.inputs()
     sparse_cfg = dataclasses.replace(grasp, path_points=40)
     dense_cfg = dataclasses.replace(sparse_cfg, dense_path=True)

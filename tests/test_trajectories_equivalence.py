@@ -6,12 +6,12 @@ scipy-based ones they stand in for."""
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from _sampler_golden import golden
 
 from prosthesis_grasp.trajectories import plan_trajectory
 from prosthesis_grasp.trajectories.generate import _try_plan
@@ -33,17 +33,6 @@ from prosthesis_grasp.transforms import (
 DATA = Path(__file__).parent / "data"
 #: Largest difference allowed from the earlier code's values (m, rad, s, and per unit).
 TOL = 1e-12
-
-
-def _golden_module():
-    spec = importlib.util.spec_from_file_location("golden", DATA / "make_sampler_golden.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-golden = _golden_module()
 
 
 @pytest.fixture(scope="module")

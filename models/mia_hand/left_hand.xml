@@ -4,7 +4,7 @@
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" />
   <default>
     <default class="mia_left">
-      <joint type="hinge" />
+      <joint type="hinge" solreflimit="0.004 1" solimplimit="0.99 0.999 0.001 0.5 2" />
       <site size="0.002" rgba="1 0.3 0.3 1" group="4" />
       <default class="visual">
         <geom group="2" contype="0" conaffinity="0" />

@@ -44,6 +44,20 @@ COLLISION_DEFAULTS = {
 }
 
 
+#: Joint limits as the rigid end stops of the hand's mechanisms. MuJoCo's default limit
+#: (solref 0.02 s, solimp 0.9-0.95) is a soft constraint whose stiffness scales with the joint's
+#: effective inertia; on these light fingers (armature 1e-4 kg m^2) it is a spring of about
+#: 9 N m/rad, and the object pushed the closing thumb 0.13 rad past its stop (median of 324
+#: close-at-goal episodes on the seen objects; 0.54 rad at most), where it gave way and let
+#: the object slip out. A time constant of twice the physics step (the stiffest MuJoCo integrates
+#: stably, as for the contacts above) and an impedance of 0.99-0.999 hold every hand joint within
+#: 0.021 rad of its range on the same episodes. The time constant is written per model from its
+#: timestep (``solreflimit``); the impedance is fixed.
+LIMIT_SOLIMP = "0.99 0.999 0.001 0.5 2"
+#: Physics steps per limit time constant.
+LIMIT_TIME_CONSTANT_STEPS = 2
+
+
 #: Physics options for grasping. Elliptic friction cones with impratio 10 are MuJoCo's advice
 #: against slip in grasps (MuJoCo documentation, "Computation: friction cones"): measured here,
 #: a free 66 mm cylinder squeezed by the Mia slid out of every tried grasp with the default
@@ -132,7 +146,15 @@ def build_xml(spec: HandSpec) -> HandMJCF:
 
     default = ET.SubElement(root, "default")
     hand_class = ET.SubElement(default, "default", {"class": spec.name})
-    ET.SubElement(hand_class, "joint", {"type": "hinge"})
+    ET.SubElement(
+        hand_class,
+        "joint",
+        {
+            "type": "hinge",
+            "solreflimit": _fmt((LIMIT_TIME_CONSTANT_STEPS * spec.timestep, 1.0)),
+            "solimplimit": LIMIT_SOLIMP,
+        },
+    )
     ET.SubElement(hand_class, "site", {"size": "0.002", "rgba": "1 0.3 0.3 1", "group": "4"})
     visual = ET.SubElement(hand_class, "default", {"class": "visual"})
     ET.SubElement(visual, "geom", {"group": "2", "contype": "0", "conaffinity": "0"})

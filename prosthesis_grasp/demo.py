@@ -503,6 +503,7 @@ class EpisodePanel:
 
 def _agent_and_env(name: str, split: str) -> tuple[Any, Any]:
     """The agent and env of an evaluation row, built as ``evaluate`` builds them."""
+    from prosthesis_grasp._registration import latest_version
     from prosthesis_grasp.training.config import load_config
     from prosthesis_grasp.training.evaluation import BASELINE_CONFIG
     from prosthesis_grasp.training.vec import make_single_env
@@ -514,6 +515,7 @@ def _agent_and_env(name: str, split: str) -> tuple[Any, Any]:
 
         agent: Any = load_policy()
         config = load_config(agent.config_file)
+        config = config.replace(env_id=latest_version(config.env_id))
         torch.set_num_threads(config.torch_threads)
     else:
         config = load_config(BASELINE_CONFIG, env_id=None)

@@ -28,7 +28,13 @@ from prosthesis_grasp.envs.contacts import ContactReader, Contacts
 from prosthesis_grasp.envs.gate import TriggerGate
 from prosthesis_grasp.envs.observation import ObservationBuilder, ObservationFrame
 from prosthesis_grasp.envs.outcome import EpisodeJudge
-from prosthesis_grasp.envs.rewards import Outcome, RewardConfig, SuccessConfig
+from prosthesis_grasp.envs.rewards import (
+    REWARDS,
+    Outcome,
+    RewardConfig,
+    SuccessConfig,
+    reward_config,
+)
 from prosthesis_grasp.envs.scene import GEOM_CODES
 from prosthesis_grasp.errors import ConfigError, UnknownNameError
 from prosthesis_grasp.hands import MotorModel, get_hand
@@ -220,6 +226,7 @@ class _World:
             xmat=np.array([np.eye(3).ravel(), np.eye(3).ravel()]),
             xipos=np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.8]]),
             site_xpos=np.array([[0.0, 0.05, 0.8], [0.0, -0.05, 0.8]]),
+            cvel=np.zeros((2, 6)),
         )
 
     def lift(self, dz: float) -> None:
@@ -231,8 +238,12 @@ NONE = Contacts(set(), False, False, 0.0)
 GRASP = Contacts({"thumb", "index"}, True, True, 0.0)
 
 
-def _judge(world: _World, trigger: Any = None, sparse: bool = False) -> EpisodeJudge:
-    judge = EpisodeJudge(_motors(), RewardConfig(), SuccessConfig(), sparse, DT)
+def _judge(
+    world: _World, trigger: Any = None, sparse: bool = False, reward: str = "v1"
+) -> EpisodeJudge:
+    """A judge of ``world`` with reward ``reward`` (v1 by default: its terms are the simpler
+    to write down; v2's differences have their own tests)."""
+    judge = EpisodeJudge(_motors(), REWARDS[reward], SuccessConfig(), sparse, DT)
     judge.reset(world.scene, world.data, trigger, t_goal=1.0, t_end=2.0)
     return judge
 
@@ -358,6 +369,83 @@ def test_judge_unstable_pays_the_failure() -> None:
     assert _judge(world, sparse=True).unstable() == (0.0, {"failure": -1.0})
 
 
+def test_reward_v2_success_pays_the_best_step_reward_for_every_step_it_leaves() -> None:
+    world = _World()
+    judge = _judge(world, reward="v2")
+    steps = [(GRASP, 0.0)] * 4 + [(GRASP, 0.12)] * 20
+    (reward, terms, outcome), k = _run(judge, steps, world)
+    assert outcome == Outcome.SUCCESS and k == 14
+    best = REWARDS["v2"].max_step_reward
+    assert best == pytest.approx(1.5)  # contact (thumb and another digit) 0.5 + lift 1
+    # 40 steps in the episode (t_end 2 s at 0.05 s), the success at step 14: 26 left.
+    assert terms["success"] == pytest.approx(10.0 + 26 * best)
+    assert reward == pytest.approx(sum(terms.values()))
+
+
+def test_reward_v2_a_push_ends_the_episode_at_once_with_the_success_sized_penalty() -> None:
+    world = _World()
+    judge = _judge(world, reward="v2")
+    touch = Contacts({"index"}, False, False, 0.0)
+    assert judge.update(touch, np.zeros(3), DT)[2] is None
+    world.data.xpos[1, 0] = 0.06  # shoved 6 cm (push distance 5 cm)
+    (_, terms, outcome), k = _run(judge, [(touch, 0.0)] * 40, world, start=2)
+    assert outcome == Outcome.PUSH and k == 2
+    assert terms["failure"] == -10.0 == -REWARDS["v2"].success
+
+
+def test_reward_v2_pays_contact_only_for_a_grasp() -> None:
+    world = _World()
+    palm_and_index = Contacts({"index"}, True, False, 0.0)
+    v2, v1 = _judge(world, reward="v2"), _judge(world)
+    assert v2.update(palm_and_index, np.zeros(3), DT)[1]["contact"] == 0.0
+    assert v1.update(palm_and_index, np.zeros(3), DT)[1]["contact"] == pytest.approx(0.1)
+    assert v2.update(GRASP, np.zeros(3), 2 * DT)[1]["contact"] == pytest.approx(0.5)
+
+
+def test_reward_v2_reach_is_paid_from_the_goal_on() -> None:
+    world = _World()
+    judge = _judge(world, reward="v2")
+    assert judge.update(NONE, np.zeros(3), 0.9)[1]["reach"] == 0.0  # phase 0.9
+    assert judge.update(NONE, np.zeros(3), 1.0)[1]["reach"] == pytest.approx(-0.5 * 0.05)
+
+
+def test_reward_v2_disturbance_costs_the_loose_objects_motion_and_tilt() -> None:
+    world = _World()
+    judge = _judge(world, reward="v2")
+    world.data.cvel[1] = [0.0, 0.0, 1.0, 0.1, 0.0, 0.0]  # 1 rad/s spin, 0.1 m/s
+    angle = 0.2
+    c, s = np.cos(angle), np.sin(angle)
+    world.data.xmat[1] = np.array([[1, 0, 0], [0, c, -s], [0, s, c]]).ravel()
+    terms = judge.update(Contacts({"index"}, False, False, 0.0), np.zeros(3), DT)[1]
+    assert terms["disturbance"] == pytest.approx(-(2.0 * 0.1 + 0.2 * 1.0 + 1.0 * angle))
+    # Held by a grasp, its motion is the grasp's: no cost.
+    assert judge.update(GRASP, np.zeros(3), 2 * DT)[1]["disturbance"] == 0.0
+    # One step's cost is clipped.
+    world.data.cvel[1] = [0.0, 0.0, 0.0, 3.0, 0.0, 0.0]
+    fresh = _judge(world, reward="v2")
+    assert fresh.update(NONE, np.zeros(3), DT)[1]["disturbance"] == pytest.approx(-1.0)
+    # v1 has no such term.
+    assert _judge(world).update(NONE, np.zeros(3), DT)[1]["disturbance"] == 0.0
+
+
+def test_reward_versions_by_name_and_bad_values_refused() -> None:
+    assert reward_config(None) == reward_config("v2") == RewardConfig()
+    assert reward_config("v1").contact_any == pytest.approx(0.1)
+    assert not reward_config("v1").end_on_push
+    custom = RewardConfig(success=20.0)
+    assert reward_config(custom) is custom
+    with pytest.raises(
+        UnknownNameError, match=re.escape("no reward version 'v3'; reward versions are: v1, v2")
+    ):
+        reward_config("v3")
+    with pytest.raises(ConfigError, match=re.escape("got dict {'success': 1.0}")):
+        reward_config({"success": 1.0})  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match=re.escape("reward weight push must be finite and")):
+        RewardConfig(push=-1.0)
+    with pytest.raises(ConfigError, match=re.escape("approach phase in [0, 1]; got 1.5")):
+        RewardConfig(reach_phase=1.5)
+
+
 # --------------------------------------------------------------------------- contacts
 def test_contact_reader_names_the_groups_on_the_object() -> None:
     palm, obj, table = GEOM_CODES["palm"], GEOM_CODES["object"], GEOM_CODES["table"]
@@ -424,3 +512,20 @@ def test_observation_builder_refuses_a_taken_key() -> None:
         ),
     ):
         ObservationBuilder(_motors(), 8, 4, 0.0, None, (64, 48), parts=[part])
+
+
+def test_gate_holds_position_targets_to_the_preshape_until_closing_is_allowed() -> None:
+    motors = _motors()
+    gate = TriggerGate(motors, "simulated", "confirm", 0.35)
+    gate.trigger = _FakeTrigger(TriggerState.ENGAGED, closing=False)  # type: ignore[assignment]
+    closed = np.array([m.range[1] for m in motors.spec.motors])
+    for _ in range(40):
+        gate.drive_to(closed, DT)
+    np.testing.assert_allclose(np.abs(motors.positions), np.minimum(gate.preshape_span, closed))
+    gate.trigger = _FakeTrigger(TriggerState.ENGAGED)  # type: ignore[assignment]
+    for _ in range(40):
+        gate.drive_to(closed, DT)
+    np.testing.assert_allclose(motors.positions, closed)
+    gate.trigger = _FakeTrigger(TriggerState.IDLE)  # type: ignore[assignment]
+    gate.drive_to(np.zeros(3), DT)
+    np.testing.assert_allclose(motors.positions, closed)  # idle: nothing moves

@@ -46,10 +46,12 @@ def run_episode(env: gym.Env, agent, seed: int) -> tuple[list[dict], list[float]
 
 
 def test_registered_once_and_make_env_is_an_alias() -> None:
-    assert "prosthesis_grasp/MiaGrasp-v1" in gym.registry
-    assert "prosthesis_grasp/MiaGrasp-v0" not in gym.registry  # v1 replaces it
+    assert "prosthesis_grasp/MiaGrasp-v2" in gym.registry
+    assert "prosthesis_grasp/MiaGrasp-v1" in gym.registry  # reward v1, the shipped policy's
+    assert "prosthesis_grasp/MiaGrasp-v0" not in gym.registry  # v1 replaced it
     a = prosthesis_grasp.make_env("mia_grasp", objects=["can_00"])
-    b = gym.make("prosthesis_grasp/MiaGrasp-v1", objects=["can_00"])
+    b = gym.make("prosthesis_grasp/MiaGrasp-v2", objects=["can_00"])
+    assert a.spec is not None and a.spec.id == "prosthesis_grasp/MiaGrasp-v2"
     assert isinstance(a.unwrapped, MiaGraspEnv) and isinstance(b.unwrapped, MiaGraspEnv)
     assert a.spec is not None and a.spec.max_episode_steps == 400
     with pytest.raises(UnknownNameError, match="no environment 'mia_push'"):
@@ -425,6 +427,7 @@ def test_outcome_and_time_to_grasp_reported_at_episode_end(env: gym.Env) -> None
         "contact",
         "lift",
         "control",
+        "disturbance",
         "success",
         "failure",
     }
@@ -599,3 +602,35 @@ def test_mujoco_model_has_the_wrist_camera() -> None:
     camera = environment.model.camera(environment.scene.camera)
     assert camera.name.endswith("wrist_camera")
     assert mujoco.mj_name2id(environment.model, mujoco.mjtObj.mjOBJ_CAMERA, "scene") >= 0
+
+
+def test_the_hand_joints_stop_at_their_limits_while_closing_on_an_object() -> None:
+    """The joint limits are rigid end stops: closing on a mug (the object presses the thumb
+    back), no hand joint leaves its range by more than 0.03 rad. With MuJoCo's default soft
+    limits the same episode pressed a joint 0.24 rad past its stop."""
+    env = make_env("mia_grasp", objects=["mug_00"])
+    base = env.unwrapped
+    try:
+        agent = make_baseline("close_at_goal", env)
+        obs, _ = env.reset(seed=2846006868)
+        model = base.model
+        hand = [
+            j
+            for j in range(model.njnt)
+            if model.joint(j).name.startswith(base.scene.prefix) and model.jnt_limited[j]
+        ]
+        low, high = model.jnt_range[hand].T
+        address = model.jnt_qposadr[hand]
+        worst, touched = 0.0, False
+        while True:
+            action, _ = agent.predict(obs)
+            obs, _, terminated, truncated, _ = env.step(action)
+            q = base.data.qpos[address]
+            worst = max(worst, float(np.max(np.maximum(low - q, q - high))))
+            touched |= bool(base.contacts.read(base.data).groups)
+            if terminated or truncated:
+                break
+    finally:
+        env.close()
+    assert touched  # the fingers met the object
+    assert worst < 0.03

@@ -158,3 +158,18 @@ def test_shipped_policy_refuses_a_session_whose_observation_differs_from_its_con
     ok = ObservationContract.for_env_kwargs(kwargs)
     policy = agents.load_shipped_policy(_context(contract=ok))
     assert isinstance(policy, AgentPolicy) and policy.contract.n_imagined == 64
+
+
+def test_agent_policy_moves_to_position_actions_at_the_motors_top_speeds():
+    contract = ObservationContract.for_env(SPEC, 8, 4, 20.0, action="position")
+    assert EnvFacts.for_contract(SPEC, contract).action_kind == "position"
+    # Thumb to the top of its range, MRL to its middle, index to its bottom (opposed).
+    agent = FixedAgent([1.0, 0.0, -1.0])
+    policy = AgentPolicy(agent, SPEC, contract, rate_hz=50.0)
+    speed = np.array([m.max_speed for m in SPEC.motors])  # rad/s
+    first = policy(_obs(_cloud(20, 6)))
+    np.testing.assert_allclose(first, [0.02 * speed[0], 0.02 * speed[1], -0.02 * speed[2]])
+    for _ in range(100):
+        last = policy(_obs(_cloud(20, 6)))
+    high = np.array([m.range[1] for m in SPEC.motors])
+    np.testing.assert_allclose(last, [high[0], high[1] / 2.0, -high[2]], atol=1e-12)

@@ -35,7 +35,7 @@ from prosthesis_grasp.training.train import train
 
 pytest.importorskip("minari")
 
-ENV_ID = "prosthesis_grasp/MiaGrasp-v1"
+ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
 #: CI-sized networks: the shapes of the shipped ones, a fraction of their widths.
 SMALL = {"point_hidden": [16, 32], "state_hidden": [16], "batch_size": 128}
 BC_BLOCK = {"epochs": 25, "head_hidden": [64], "holdout": 0.0}

@@ -32,7 +32,7 @@ from prosthesis_grasp.training.vec import make_single_env
 pytest.importorskip("minari")
 
 AGENT = "close_at_goal"
-ENV_ID = "prosthesis_grasp/MiaGrasp-v1"
+ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
 #: The shipped baseline config's env settings (``mia_grasp.yaml``), with the split.
 ENV_KWARGS = {"split": "seen", "n_points": 256, "n_imagined": 64, "control_hz": 20.0}
 DATASET_ID = f"prosthesis_grasp/{AGENT}-seen-v0"

@@ -1,4 +1,4 @@
-"""End-to-end tests of training and evaluation on the real grasp env (prosthesis_grasp/MiaGrasp-v1).
+"""End-to-end tests of training and evaluation on the real grasp env (prosthesis_grasp/MiaGrasp-v2).
 
 One 2,000-step run in a subprocess (module fixture) feeds the run-directory, reload and
 evaluation tests.
@@ -201,7 +201,7 @@ def test_vec_env_workers_take_their_variants() -> None:
     # Worker i adds variants[i % len(variants)] to the shared kwargs (training on the
     # deployment conditions beside the nominal env); the shared kwargs stay in every worker.
     venv = make_vec_env(
-        "prosthesis_grasp/MiaGrasp-v1",
+        "prosthesis_grasp/MiaGrasp-v2",
         {"n_points": 64, "n_imagined": 16},
         3,
         "dummy",

@@ -25,13 +25,14 @@ from prosthesis_grasp.training.evaluation import EvalResult, evaluate, make_plan
 from prosthesis_grasp.training.report import markdown_table, wilson_interval
 from prosthesis_grasp.training.train import train
 
-ENV_ID = "prosthesis_grasp/MiaGrasp-v1"
+ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
 #: The env's keyword arguments, in the order the error message lists them.
 ENV_KWARGS = (
     "hand, split, split_kind, objects, camera, render_size, control_hz, n_points, n_imagined, "
     "memory_frames, wrist_correction, action_noise, obs_noise, reward, success, sparse_reward, "
     "randomization, trajectory, approach, arm, emg, autonomy, preshape_limit, obs_images, "
-    "render_mode, catalog, task, handover, max_episode_steps, disable_env_checker"
+    "render_mode, catalog, task, handover, observation, action, max_episode_steps, "
+    "disable_env_checker"
 )
 #: A run of a few seconds: one env in this process, small clouds, one 32-step update.
 TINY: dict[str, Any] = {
@@ -83,7 +84,7 @@ def test_cli_config_without_its_env_id_block(
     assert capsys.readouterr().err == (
         f"prosthesis-grasp: error: config {str(config)!r} has hyperparameters at the top level "
         "(learning_rate, n_envs); a config maps env ids to blocks (rl-baselines3-zoo style): "
-        "put them under 'prosthesis_grasp/MiaGrasp-v1:'\n"
+        "put them under 'prosthesis_grasp/MiaGrasp-v2:'\n"
     )
     assert not (tmp_path / "run").exists()
 
@@ -143,7 +144,10 @@ def test_env_kwargs_follow_the_constructor() -> None:
         TrainConfig(env_variants=({"obs_noise": 0.03}, {"emgg": "simulated"}))
     with pytest.raises(
         UnknownNameError,
-        match=re.escape("no env id 'prosthesis_grasp/Nope-v0'; env ids are: " + ENV_ID),
+        match=re.escape(
+            "no env id 'prosthesis_grasp/Nope-v0'; env ids are: prosthesis_grasp/MiaGrasp-v1, "
+            + ENV_ID
+        ),
     ):
         TrainConfig(env_id="prosthesis_grasp/Nope-v0")
     # An env of another package, not registered here, is checked when it is made.

@@ -8,7 +8,8 @@
 (``visibility.py``, ``info["visible_fraction"]``).
 
 ``prosthesis_grasp.make_env("mia_grasp", **kwargs)`` is a thin alias of
-``gymnasium.make("prosthesis_grasp/MiaGrasp-v1", **kwargs)``.
+``gymnasium.make("prosthesis_grasp/MiaGrasp-v2", **kwargs)``; ``MiaGrasp-v1`` (reward v1, the
+shipped policy's) stays registered.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from typing import Any
 import gymnasium as gym
 
 from prosthesis_grasp._checks import check_choice
-from prosthesis_grasp._registration import ENV_IDS, MAX_EPISODE_STEPS, register_envs
+from prosthesis_grasp._registration import ENV_IDS, MAX_EPISODE_STEPS, VERSIONS, register_envs
 from prosthesis_grasp.envs.approach import (
     APPROACHES,
     Approach,
@@ -28,7 +29,7 @@ from prosthesis_grasp.envs.approach import (
 )
 from prosthesis_grasp.envs.contract import CONTRACT_FILE, ObservationContract
 from prosthesis_grasp.envs.mia_grasp import DomainRandomization, MiaGraspEnv
-from prosthesis_grasp.envs.rewards import OUTCOMES, Outcome, RewardConfig, SuccessConfig
+from prosthesis_grasp.envs.rewards import OUTCOMES, REWARDS, Outcome, RewardConfig, SuccessConfig
 
 __all__ = [
     "APPROACHES",
@@ -36,6 +37,8 @@ __all__ = [
     "ENV_IDS",
     "MAX_EPISODE_STEPS",
     "OUTCOMES",
+    "REWARDS",
+    "VERSIONS",
     "Approach",
     "ApproachContext",
     "ApproachPlan",
@@ -52,12 +55,13 @@ __all__ = [
 
 
 def make_env(name: str = "mia_grasp", **kwargs: Any) -> gym.Env:
-    """Make an environment by short name (``mia_grasp``) or registered id.
+    """Make an environment by short name (``mia_grasp``: the latest version) or registered id
+    (:data:`~prosthesis_grasp._registration.VERSIONS`).
 
     Raises:
         UnknownNameError: listing the names that exist.
     """
     register_envs()
     env_id = ENV_IDS.get(name, name)
-    check_choice("environment", env_id, [*ENV_IDS, *ENV_IDS.values()])
+    check_choice("environment", env_id, [*ENV_IDS, *VERSIONS])
     return gym.make(env_id, **kwargs)

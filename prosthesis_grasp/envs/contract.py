@@ -26,9 +26,12 @@ key                   value
                       ``max(t_goal - t, 0)`` (s), then the one-hot trigger state.
 ====================  ===========================================================================
 
-The action: ``(n_actions,)`` values in [-1, 1], the first one per motor a velocity as a fraction
-of that motor's top speed, held for one control period (``1 / control_hz`` s); with the wrist
-correction three more, the wrist's rotation rates (fractions of 1 rad/s).
+The action: ``(n_actions,)`` values in [-1, 1], the first one per motor, in one of two modes
+(``action_mode``): ``motor_velocity_fraction``, a velocity as a fraction of that motor's top
+speed, held for one control period (``1 / control_hz`` s); ``motor_position_fraction``, a
+position target over the motor's range (``low + (a + 1) (high - low) / 2``), which the motor
+moves to at its top speed, as the Mia's firmware does with its position commands. With the
+wrist correction three more, the wrist's rotation rates (fractions of 1 rad/s).
 """
 
 from __future__ import annotations
@@ -52,6 +55,7 @@ if TYPE_CHECKING:
     from prosthesis_grasp.hands import HandSpec
 
 __all__ = [
+    "ACTIONS",
     "ACTION_MODES",
     "CONTRACT_FILE",
     "CONTRACT_FORMAT",
@@ -70,8 +74,11 @@ CONTRACT_VERSION = 1
 #: The keys of a contract's observation, in order.
 OBSERVATION_KEYS = ("points", "proprio", "task")
 #: Meanings of the action: ``motor_velocity_fraction``, each motor's velocity as a fraction of
-#: its top speed, held for one control period.
-ACTION_MODES = ("motor_velocity_fraction",)
+#: its top speed, held for one control period; ``motor_position_fraction``, each motor's
+#: position target over its range, reached at its top speed.
+ACTION_MODES = ("motor_velocity_fraction", "motor_position_fraction")
+#: The env's ``action=`` names and the action modes they mean.
+ACTIONS = {"velocity": "motor_velocity_fraction", "position": "motor_position_fraction"}
 #: The dtype of every key.
 _DTYPE = np.dtype(np.float32)
 
@@ -317,10 +324,19 @@ class ObservationContract:
         *,
         wrist_correction: bool = False,
         label_mode: str = "onehot",
+        action: str = "velocity",
     ) -> ObservationContract:
         """The contract of a :class:`~prosthesis_grasp.envs.MiaGraspEnv` with these arguments:
         ``hand``'s motors, ``n_points`` observed and ``n_imagined`` imagined points, one
-        action per motor (three more with ``wrist_correction``)."""
+        action per motor (three more with ``wrist_correction``), velocities or positions
+        (``action``, a key of :data:`ACTIONS`).
+
+        Raises:
+            UnknownNameError: an ``action`` that is not a key of :data:`ACTIONS`.
+        """
+        from prosthesis_grasp._checks import check_choice
+
+        check_choice("action", action, ACTIONS)
         motors = hand.motors
         return cls(
             n_observed=n_points,
@@ -332,6 +348,7 @@ class ObservationContract:
             hand=hand.name,
             label_mode=label_mode,
             n_actions=len(motors) + (3 if wrist_correction else 0),
+            action_mode=ACTIONS[action],
         )
 
     @classmethod
@@ -360,6 +377,7 @@ class ObservationContract:
             values["n_imagined"],
             values["control_hz"],
             wrist_correction=bool(values["wrist_correction"]),
+            action=str(values["action"]),
         )
 
     # ------------------------------------------------------------------------------ shapes
@@ -677,15 +695,35 @@ class ObservationContract:
         )
 
     def velocities(self, action: ArrayLike) -> NDArray[np.float64]:
-        """The motor velocities (rad/s) an action asks for: its first ``n_motors`` values,
-        clipped to [-1, 1], times each motor's top speed (held for one control period).
+        """The motor velocities (rad/s) a velocity action asks for: its first ``n_motors``
+        values, clipped to [-1, 1], times each motor's top speed (held for one control period).
 
         Raises:
-            ConfigError: not ``n_actions`` finite values.
+            ConfigError: not ``n_actions`` finite values, or a contract of position actions.
         """
+        self._check_mode("motor_velocity_fraction", "velocities")
         values = _finite_vector("action", action, self.n_actions, "the contract's actions")
         clipped = np.clip(np.array(values[: self.n_motors]), -1.0, 1.0)
         return clipped * np.array(self.motor_max_speeds)
+
+    def positions(self, action: ArrayLike) -> NDArray[np.float64]:
+        """The motor position targets (rad) a position action asks for: its first ``n_motors``
+        values, clipped to [-1, 1], mapped onto each motor's range.
+
+        Raises:
+            ConfigError: not ``n_actions`` finite values, or a contract of velocity actions.
+        """
+        self._check_mode("motor_position_fraction", "positions")
+        values = _finite_vector("action", action, self.n_actions, "the contract's actions")
+        clipped = np.clip(np.array(values[: self.n_motors]), -1.0, 1.0)
+        low = np.array([r[0] for r in self.motor_ranges])
+        return low + (clipped + 1.0) * 0.5 * np.array(self._span)  # type: ignore[attr-defined]
+
+    def _check_mode(self, mode: str, method: str) -> None:
+        if self.action_mode != mode:
+            raise ConfigError(
+                f"the contract's actions are {self.action_mode}; {method}() reads {mode} actions"
+            )
 
     # ------------------------------------------------------------------------------ files
     def to_dict(self) -> dict[str, Any]:

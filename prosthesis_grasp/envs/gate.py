@@ -105,6 +105,25 @@ class TriggerGate:
             motors.positions = np.clip(limited, self._low, self._high)
             motors.set_position_targets(motors.positions)
 
+    def drive_to(self, targets: NDArray[np.float64], dt: float) -> None:
+        """Advance the motors ``dt`` seconds towards the agent's position ``targets`` (rad,
+        within the motors' ranges) at their top speeds, as the trigger allows: nothing before
+        the user's initiation, the open hand when the user asks to open, the targets held to
+        the pre-shape span while closing is not allowed."""
+        motors, trigger = self.motors, self.trigger
+        if self.state == TriggerState.IDLE:
+            return
+        if trigger is not None and trigger.opening_requested:
+            motors.set_position_targets(self._open)
+        elif trigger is not None and not trigger.closing_allowed:
+            span = self.preshape_span
+            motors.set_position_targets(
+                np.clip(np.clip(targets, -span, span), self._low, self._high)
+            )
+        else:
+            motors.set_position_targets(targets)
+        motors.step(dt)
+
     def advance(self, dt: float) -> None:
         """Run the trigger ``dt`` seconds (after the step's physics)."""
         if self.trigger is not None:

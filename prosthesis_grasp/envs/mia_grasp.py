@@ -43,7 +43,7 @@ from prosthesis_grasp.envs.approach import (
     make_approach,
 )
 from prosthesis_grasp.envs.contacts import ContactReader, Contacts
-from prosthesis_grasp.envs.contract import ObservationContract
+from prosthesis_grasp.envs.contract import ACTIONS, ObservationContract
 from prosthesis_grasp.envs.gate import TriggerGate
 from prosthesis_grasp.envs.handover import TASKS, Giver, HandoverConfig, handover_config
 from prosthesis_grasp.envs.observation import (
@@ -53,7 +53,8 @@ from prosthesis_grasp.envs.observation import (
     perception_config,
 )
 from prosthesis_grasp.envs.outcome import EpisodeJudge
-from prosthesis_grasp.envs.rewards import Outcome, RewardConfig, SuccessConfig
+from prosthesis_grasp.envs.privileged import PrivilegedState
+from prosthesis_grasp.envs.rewards import Outcome, RewardConfig, SuccessConfig, reward_config
 from prosthesis_grasp.envs.scene import (
     GIVER_GAP,
     TABLE_HEIGHT,
@@ -75,13 +76,22 @@ from prosthesis_grasp.transforms import (
     unit_quat_multiply,
 )
 
-__all__ = ["DEFAULT_TRAJECTORY", "RESET_OPTIONS", "DomainRandomization", "MiaGraspEnv"]
+__all__ = [
+    "DEFAULT_TRAJECTORY",
+    "OBSERVATIONS",
+    "RESET_OPTIONS",
+    "DomainRandomization",
+    "MiaGraspEnv",
+]
 
 #: Extra time after the trajectory's end during which the hand holds still (s): covers the
 #: success hold time with margin.
 _END_HOLD_S = 1.0
 #: Largest magnitude of any state value before the episode is declared unstable (m, rad, m/s).
 _STATE_LIMIT = 1e3
+#: Observation kinds (``observation=``): the fused cloud, or the simulator's state for a
+#: privileged teacher (nothing rendered).
+OBSERVATIONS = ("camera", "privileged")
 #: Keys ``reset(options=...)`` accepts.
 RESET_OPTIONS = ("object", "scale")
 #: Mean closure of the finger motors (fraction of each one's flexion range) at which the grasp
@@ -222,6 +232,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
     | 2 | index motor velocity (signed: < 0 opposes the thumb) | [-1, 1] | fraction of 4.60 rad/s | ``index``, ``thumb_opp`` |
     | 3-5 | wrist correction rate about the grasp frame's x, y, z | [-1, 1] | fraction of 1 rad/s | mocap |
 
+    ``action="position"``: indices 0-2 are the motors' position targets instead, mapped from
+    [-1, 1] onto each motor's range (thumb 0-1.13 rad, MRL 0-1.40 rad, index -1.40-1.40 rad:
+    ``low + (a + 1) (high - low) / 2``), which each motor moves to at its top speed, as the
+    Mia's firmware does with its position commands; the EMG trigger holds them to the
+    pre-shape span until it allows closing, as it holds velocities.
+
     ## Observation Space
     ``Dict``:
 
@@ -233,11 +249,28 @@ class MiaGraspEnv(gym.Env, EzPickle):
     | ``depth`` | (H, W) | optional (``obs_images``): the wrist depth image (m, 0 = no return) |
     | ``rgb`` | (480, 640, 3) | optional (``obs_images``): the scene camera |
 
+    ``observation="privileged"`` (a teacher's observation): ``privileged`` (28,), the object's
+    pose, size and velocities in the hand frame, the contacts, the motors' targets and
+    tracking errors (:mod:`~prosthesis_grasp.envs.privileged`), with ``proprio`` and ``task``
+    and without ``points``: nothing is rendered, and ``info["visible_fraction"]`` is NaN.
+
     ## Rewards
     Weighted terms of :class:`~prosthesis_grasp.envs.rewards.RewardConfig` (each in
-    ``info["reward_terms"]``): reach (fingertips to object, late in the approach), contact (any;
-    thumb + another group), lift while gripped, control penalty, success bonus, failure penalty.
-    ``sparse_reward=True``: 1 on success, else 0.
+    ``info["reward_terms"]``), ``reward="v2"`` by default (``MiaGrasp-v2``; ``"v1"`` in
+    ``MiaGrasp-v1``, :data:`~prosthesis_grasp.envs.rewards.REWARDS`):
+
+    | term | v2 | v1 |
+    |---|---|---|
+    | ``reach`` | -0.5 x mean fingertip distance to the object's centre (m, clipped at 0.2), from the goal on | the same from 0.7 of the approach |
+    | ``contact`` | +0.5 while the thumb and another group touch | the same, +0.1 while anything touches |
+    | ``lift`` | +1 x lift / 10 cm (clipped to [0, 1]) while gripped | the same |
+    | ``control`` | -0.01 x the squared norm of the action | the same |
+    | ``disturbance`` | -(2 x speed (m/s) + 0.2 x spin (rad/s) + 1 x tilt (rad)) of the object while no grasp holds it, at most 1 per step | none |
+    | ``success`` | +10, plus 1.5 (the most any step pays) for every step left | +10 |
+    | ``failure`` | -10 on a push or tip, which ends the episode at once; -1 on a table collision, drop, instability or giver contact | -1 on every failure, a push judged at the episode's end |
+
+    With v2 a success at any step returns more than going on could, and a push less than a
+    timeout. ``sparse_reward=True``: 1 on success, else 0.
 
     ## Starting State
     Hand open at the trajectory's start pose, object at rest on the table (pose, mass, friction,
@@ -245,7 +278,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
 
     ## Episode End
     Terminated on success, table collision, drop, instability, cancel, a touch of the giver's
-    hand (handover task), or at the end of the trajectory plus 1 s of hold (outcome by
+    hand (handover task), a push or tip before the grasp (reward v2), or at the end of the trajectory plus 1 s of hold (outcome by
     :class:`~prosthesis_grasp.envs.rewards.Outcome`; ``info["handover"]`` in the handover
     task: mode, exchange height and error, the giver's times, whether and when it let go).
     ``info["outcome"]``, ``info["is_success"]``, ``info["time_to_grasp"]`` at the last step,
@@ -275,7 +308,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
     (``None``/``"simulated"``), ``autonomy`` (``autonomous``/``confirm``), ``preshape_limit``
     (0.35), ``obs_images``, ``render_mode``, ``task`` (``grasp``; ``handover``: a giver brings
     the object), ``handover`` (``static``/``dynamic`` or a
-    :class:`~prosthesis_grasp.envs.handover.HandoverConfig`; handover task only).
+    :class:`~prosthesis_grasp.envs.handover.HandoverConfig`; handover task only),
+    ``observation`` (``camera``; ``privileged``: the simulator's state, nothing rendered),
+    ``action`` (``velocity``; ``position``: motor position targets).
 
     ## Version History
     - v0: first release.
@@ -294,6 +329,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
       precision grip (a pre-shaped pinch, its tips at the object's mid-height) on objects at
       most 4 cm tall, or at most 3 cm across and 10 cm tall (``info["grip"]``, :attr:`grip`);
       every other approach reports ``power``.
+    - v2: reward v2 (``reward="v2"``, the table above): contact only for a grasp, the
+      object's disturbance costs until a grasp holds it, a push or tip ends the episode with a
+      penalty as large as the success bonus, and a success pays the best per-step reward for
+      every step it leaves. ``MiaGrasp-v1`` stays registered with ``reward="v1"``; nothing
+      else differs between the two. New options, defaults unchanged: ``observation=
+      "privileged"`` (a teacher's observation) and ``action="position"`` (motor position
+      targets).
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its
@@ -319,7 +361,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         wrist_correction: bool = False,
         action_noise: float = 0.0,
         obs_noise: float = 0.0,
-        reward: RewardConfig | None = None,
+        reward: RewardConfig | str | None = None,
         success: SuccessConfig | None = None,
         sparse_reward: bool = False,
         randomization: DomainRandomization | None = None,
@@ -334,6 +376,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
         catalog: Catalog | None = None,
         task: str = "grasp",
         handover: HandoverConfig | str | None = None,
+        observation: str = "camera",
+        action: str = "velocity",
     ) -> None:
         EzPickle.__init__(
             self,
@@ -365,6 +409,8 @@ class MiaGraspEnv(gym.Env, EzPickle):
             catalog,
             task,
             handover,
+            observation,
+            action,
         )
         if render_mode is not None:
             check_choice("render mode", render_mode, self.metadata["render_modes"])
@@ -373,6 +419,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
         check_range("action noise", action_noise, 0.0, 1.0)
         check_range("observation noise", obs_noise, 0.0, 1.0)
         check_choice("task", task, TASKS)
+        check_choice("observation", observation, OBSERVATIONS)
+        check_choice("action", action, ACTIONS)
+        if observation == "privileged" and obs_images:
+            raise ConfigError(
+                "observation='privileged' renders nothing; obs_images=True needs the camera "
+                "observation (observation='camera')"
+            )
         if task != "handover" and handover is not None:
             raise ConfigError(
                 f"handover={handover!r} configures the handover task; give task='handover' "
@@ -388,7 +441,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         self.object_names = self._object_names(objects, split, split_kind)
         self.camera_spec = camera_preset(camera).with_render_size(*render_size)
         self.randomization = randomization or DomainRandomization()
-        self.reward_config = reward or RewardConfig()
+        self.reward_config = reward_config(reward)
         self.success_config = success or SuccessConfig()
         self.sparse_reward = sparse_reward
         self.wrist_correction = wrist_correction
@@ -423,6 +476,13 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self.motors, self.reward_config, self.success_config, sparse_reward, self.control_dt
         )
         self._camera = SceneCamera()
+        #: ``camera`` (the fused cloud) or ``privileged`` (the simulator's state, nothing
+        #: rendered: :mod:`~prosthesis_grasp.envs.privileged`).
+        self.observation_kind = observation
+        #: ``velocity`` (each motor's velocity, a fraction of its top speed) or ``position``
+        #: (each motor's position target over its range, reached at its top speed).
+        self.action_kind = action
+        privileged = observation == "privileged"
         #: The observation and its space (:mod:`~prosthesis_grasp.envs.observation`).
         self.observations = ObservationBuilder(
             self.motors,
@@ -431,12 +491,24 @@ class MiaGraspEnv(gym.Env, EzPickle):
             obs_noise,
             self._camera if obs_images else None,
             render_size,
+            (PrivilegedState(self.motors),) if privileged else (),
+            cloud=not privileged,
             contract=ObservationContract.for_env(
-                self.spec_hand, n_points, n_imagined, control_hz, wrist_correction=wrist_correction
+                self.spec_hand,
+                n_points,
+                n_imagined,
+                control_hz,
+                wrist_correction=wrist_correction,
+                action=action,
             ),
         )
         self.observation_space = self.observations.space
         n_motors = len(self.spec_hand.motors)
+        # A position action's map onto the motors' ranges: low + (a + 1) * (high - low) / 2.
+        self._motor_low = np.array([m.range[0] for m in self.spec_hand.motors])
+        self._motor_half_span = (
+            np.array([m.range[1] for m in self.spec_hand.motors]) - self._motor_low
+        ) / 2.0
         self.action_space = gym.spaces.Box(
             -1.0, 1.0, (n_motors + (3 if wrist_correction else 0),), dtype=np.float32
         )
@@ -624,8 +696,11 @@ class MiaGraspEnv(gym.Env, EzPickle):
             scale = check_range("reset option scale", options["scale"], 0.5, 2.0)
         scene, pipeline, obj = self._scene_for(name, scale)
         self._scene, self._pipeline = scene, pipeline
-        self._view = self._view_for((name, scale), scene, pipeline)
-        self._view.reset()
+        # A privileged observation renders nothing: no view of the object is kept.
+        self._view = None
+        if self.observation_kind == "camera":
+            self._view = self._view_for((name, scale), scene, pipeline)
+            self._view.reset()
         self._visible_fraction = float("nan")
         self._visibility_time = float("nan")
         self._trigger_time = float("nan")
@@ -829,7 +904,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
         # The trigger gates the motors (gate.py); the servo targets before and after the
         # control step are interpolated over the physics substeps.
         c0 = self.motors.servo_targets()
-        self.gate.drive(a[:n_motors], self.control_dt)
+        if self.action_kind == "position":
+            self.gate.drive_to(
+                self._motor_low + (a[:n_motors] + 1.0) * self._motor_half_span, self.control_dt
+            )
+        else:
+            self.gate.drive(a[:n_motors], self.control_dt)
         c1 = self.motors.servo_targets()
 
         # Mocap along the trajectory (with the optional wrist correction); in a static handover
@@ -1003,15 +1083,17 @@ class MiaGraspEnv(gym.Env, EzPickle):
         """Keep this step's view of the object if it is in the image (from the episode's true
         mount, the pose the depth image is rendered from); at the grasp's trigger, or at the
         episode's ``end`` without one, measure the visible fraction of the latest such steps."""
-        assert self._view is not None and self._pipeline is not None and self.data is not None
-        data = self.data
+        assert self._pipeline is not None and self.data is not None
+        data, view = self.data, self._view
         if not end:
-            self._view.update(data, self._pipeline.camera_pose(data), self._time)
+            if view is not None:
+                view.update(data, self._pipeline.camera_pose(data), self._time)
             if not self._grasp_triggered():
                 return
             self._trigger_time = self._time
-        self._visible_fraction = self._view.measure(data)
-        self._visibility_time = self._view.time
+        if view is not None:
+            self._visible_fraction = view.measure(data)
+            self._visibility_time = view.time
         self._visibility_measured = True
 
     def _final_info(self, outcome: Outcome) -> dict[str, Any]:

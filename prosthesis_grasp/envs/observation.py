@@ -151,6 +151,8 @@ class ObservationBuilder:
         images: scene camera for the ``depth`` and ``rgb`` keys; ``None`` for none.
         render_size: the depth image's (width, height) px.
         parts: further keys.
+        cloud: whether the observation holds the fused cloud (``points``); without it nothing
+            is rendered (a privileged teacher's observation, :mod:`.privileged`).
         contract: the observation contract (default: the hand's, with these point counts, at
             20 Hz).
 
@@ -169,12 +171,19 @@ class ObservationBuilder:
         render_size: tuple[int, int],
         parts: Sequence[ObservationPart] = (),
         *,
+        cloud: bool = True,
         contract: ObservationContract | None = None,
     ) -> None:
+        if not cloud and images is not None:
+            raise ConfigError(
+                "an observation without the fused cloud renders nothing; it cannot hold the "
+                "depth and rgb images (obs_images)"
+            )
         self.motors = motors
         self.obs_noise = obs_noise
         self.images = images
         self.parts = tuple(parts)
+        self.cloud = cloud
         spec = motors.spec
         if contract is None:
             contract = ObservationContract.for_env(spec, n_points, n_imagined, 20.0)
@@ -194,6 +203,8 @@ class ObservationBuilder:
         # Which motors are signed (the index motor), for proprio().
         self._signed = [low < 0.0 for low, _ in contract.motor_ranges]
         keys: dict[str, spaces.Space[Any]] = dict(contract.space().spaces)
+        if not cloud:
+            del keys["points"]
         if images is not None:
             w, h = render_size
             keys["depth"] = spaces.Box(0.0, np.inf, (h, w), dtype=np.float32)
@@ -210,21 +221,22 @@ class ObservationBuilder:
     def observe(self, frame: ObservationFrame) -> dict[str, NDArray[Any]]:
         """The observation of ``frame``."""
         scene, data, pipeline = frame.scene, frame.data, frame.pipeline
-        points = pipeline.observe(scene.model, data)
+        points = pipeline.observe(scene.model, data) if self.cloud else None
         proprio = np.array(self.proprio(scene, data))
         task = self.contract.task(frame.time, frame.t_goal, frame.trigger_state)
         if self.obs_noise > 0.0:
             rng = frame.rng
-            points = points.copy()
-            points[:, :3] += rng.normal(0.0, self.obs_noise * 0.1, points[:, :3].shape)
+            if points is not None:
+                points = points.copy()
+                points[:, :3] += rng.normal(0.0, self.obs_noise * 0.1, points[:, :3].shape)
             proprio = np.clip(
                 proprio + rng.normal(0.0, 2.0 * self.obs_noise, proprio.shape), -1.0, 1.0
             )
-        obs: dict[str, NDArray[Any]] = {
-            "points": points.astype(np.float32, copy=False),
-            "proprio": proprio.astype(np.float32),
-            "task": task,
-        }
+        obs: dict[str, NDArray[Any]] = {}
+        if points is not None:
+            obs["points"] = points.astype(np.float32, copy=False)
+        obs["proprio"] = proprio.astype(np.float32)
+        obs["task"] = task
         if self.images is not None:
             obs["depth"] = pipeline.render_depth(data).astype(np.float32)
             obs["rgb"] = self.images.render(scene.model, data)

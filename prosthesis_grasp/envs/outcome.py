@@ -171,13 +171,18 @@ class EpisodeJudge:
             self.closed_early = True
         giver = self._giver
         released = giver is None or giver.released
-        if giver is None and not self.held and math.isnan(self.grasp_time):
-            shift = object_pos[:2] - self.rest_xy
-            displacement = np.sqrt(shift.dot(shift))  # np.linalg.norm of a vector
+        # The object's tilt from upright, computed only when a push or the disturbance cost
+        # needs it (np.clip of one value spelled out: NaN and -0.0 pass through as in np.clip).
+        tilt = 0.0
+        loose = released and not (grasp or self.held)
+        judge_push = giver is None and not self.held and math.isnan(self.grasp_time)
+        if judge_push or (loose and rc.disturbance_tilt > 0.0):
             up_z = data.xmat[body, 8]  # the object's z axis' world z
-            # np.clip of one value, spelled out (NaN and -0.0 pass through as in np.clip).
             up_z = -1.0 if up_z < -1.0 else (1.0 if up_z > 1.0 else up_z)
             tilt = float(np.arccos(up_z))
+        if judge_push:
+            shift = object_pos[:2] - self.rest_xy
+            displacement = np.sqrt(shift.dot(shift))  # np.linalg.norm of a vector
             self.pushed |= displacement > sc.push_distance or tilt > sc.push_tilt
         if grasp and (height > 2 * sc.drop_height if giver is None else released):
             self.held = True
@@ -197,6 +202,8 @@ class EpisodeJudge:
             outcome = Outcome.CANCELLED
         elif self.hold_elapsed >= sc.hold_time - 1e-9:
             outcome = Outcome.SUCCESS
+        elif self.pushed and rc.end_on_push:
+            outcome = Outcome.PUSH
         elif self.held and not any_contact and height < drop_below:
             outcome = Outcome.DROP
         elif time >= self.t_end - 1e-9:
@@ -214,13 +221,38 @@ class EpisodeJudge:
         # (NaN and -0.0 pass through, as in np.clip).
         lift = height / sc.lift_height
         lift = 0.0 if lift < 0.0 else (1.0 if lift > 1.0 else lift)
+        disturbance = 0.0
+        if loose and rc.disturbance_clip > 0.0:
+            # cvel is the body's [angular, linear] velocity, the linear part at the centre of
+            # mass of its kinematic tree: for the object (a rigid tree moved by one free
+            # joint), its own centre of mass.
+            velocity = data.cvel[body]
+            spin, linear = velocity[:3], velocity[3:]
+            disturbance = (
+                rc.disturbance_speed * math.sqrt(linear.dot(linear))
+                + rc.disturbance_spin * math.sqrt(spin.dot(spin))
+                + rc.disturbance_tilt * tilt
+            )
+            disturbance = -min(disturbance, rc.disturbance_clip)
+        success = 0.0
+        if outcome == Outcome.SUCCESS:
+            success = rc.success
+            if rc.success_pays_remaining:
+                left = max(round((self.t_end - time) / self.control_dt), 0)
+                success += rc.max_step_reward * left
+        failure = 0.0
+        if outcome == Outcome.PUSH:
+            failure = -rc.push
+        elif outcome in FAILURES:
+            failure = -rc.failure
         terms = {
             "reach": reach,
             "contact": rc.contact_any * any_contact + rc.contact_grasp * grasp,
             "lift": rc.lift * lift * grasp,
             "control": -rc.control * float(np.add.reduce(action * action, axis=None)),
-            "success": rc.success * (outcome == Outcome.SUCCESS),
-            "failure": -rc.failure * (outcome in FAILURES),
+            "disturbance": disturbance,
+            "success": success,
+            "failure": failure,
         }
         reward = float(outcome == Outcome.SUCCESS) if self.sparse else float(sum(terms.values()))
         return reward, terms, outcome

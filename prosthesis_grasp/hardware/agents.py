@@ -176,12 +176,15 @@ class EnvFacts:
         control_dt: the control period, s.
         action_space: the agent's action space (a ``gymnasium.spaces.Box``).
         observation_space: the agent's observation space (a ``gymnasium.spaces.Dict``).
+        action_kind: ``velocity`` or ``position`` (the env's ``action=``, from the contract's
+            action mode).
     """
 
     spec_hand: HandSpec
     control_dt: float
     action_space: Any
     observation_space: Any
+    action_kind: str = "velocity"
 
     @property
     def unwrapped(self) -> EnvFacts:
@@ -191,16 +194,21 @@ class EnvFacts:
     @classmethod
     def for_contract(cls, spec: HandSpec, contract: ObservationContract) -> EnvFacts:
         """The facts of a contract: its control period, action and observation spaces."""
-        return cls(spec, contract.control_dt, contract.action_space(), contract.space())
+        from prosthesis_grasp.envs.contract import ACTIONS
+
+        kind = next(k for k, mode in ACTIONS.items() if mode == contract.action_mode)
+        return cls(spec, contract.control_dt, contract.action_space(), contract.space(), kind)
 
 
 class AgentPolicy:
     """A ``predict``-style agent as a bridge policy, its observation built by its contract.
 
     The agent's actions are motor velocities (fractions of each motor's top speed), integrated
-    over the loop's period. The agent acts on fresh observations only (the contract's control
-    rate, the rate it was trained at); a loop faster than that integrates the last velocity on
-    the cycles between, so the motors move at the agent's speeds in finer steps.
+    over the loop's period, or (a contract of ``motor_position_fraction`` actions) position
+    targets over each motor's range, which the set-points move to at the motors' top speeds, as
+    in the simulation. The agent acts on fresh observations only (the contract's control rate,
+    the rate it was trained at); a loop faster than that moves on by the last action on the
+    cycles between, so the motors move at the agent's speeds in finer steps.
 
     Args:
         agent: an object with ``predict(obs, deterministic=True) -> (action, state)``.
@@ -227,6 +235,7 @@ class AgentPolicy:
         self._dt = 1.0 / (contract.control_hz if rate_hz is None else rate_hz)
         self.setpoints: NDArray[np.float64] | None = None
         self._velocity: NDArray[np.float64] | None = None
+        self._positions = contract.action_mode == "motor_position_fraction"
 
     def reset(self) -> None:
         """Forget the set-points and the last action (a new approach starts from the measured
@@ -244,18 +253,21 @@ class AgentPolicy:
         }
 
     def __call__(self, obs: BridgeObservation) -> NDArray[np.float64]:
-        """Joint targets, rad: the set-points moved by the agent's velocities for one control
-        period."""
+        """Joint targets, rad: the set-points moved by the agent's velocities for one loop
+        period, or towards its position targets at the motors' top speeds."""
         if obs.fresh or self._velocity is None:
             action, _ = self.agent.predict(self.observation(obs), deterministic=True)
             flat = np.asarray(action, float).reshape(-1)[: len(self._low)]
             self._velocity = np.clip(flat, -1.0, 1.0)
-        velocity = self._velocity
         if self.setpoints is None:
             self.setpoints = np.clip(np.asarray(obs.positions_rad, float), self._low, self._high)
-        self.setpoints = np.clip(
-            self.setpoints + velocity * self._speed * self._dt, self._low, self._high
-        )
+        step = self._speed * self._dt
+        if self._positions:
+            target = self._low + (self._velocity + 1.0) * 0.5 * (self._high - self._low)
+            move = np.clip(target - self.setpoints, -step, step)
+        else:
+            move = self._velocity * step
+        self.setpoints = np.clip(self.setpoints + move, self._low, self._high)
         return self.setpoints.copy()
 
 

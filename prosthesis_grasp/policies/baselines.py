@@ -17,6 +17,11 @@ baseline's own choice of preset: the hand pre-shapes to it during the reach and 
   approach reaches its goal (the user's timing, no vision).
 - :class:`RandomBaseline`: uniform random motor velocities (seeded).
 
+The scripted baselines plan in motor velocities; on an env of position actions
+(``action="position"``) each velocity is sent as the position it moves the commanded motor to
+in one control period (the motor reaches it at that speed), so both action modes drive the same
+motion.
+
 Both scripted grasps close the thumb alone for one control period (``thumb_lead``, 0.05 s at
 20 Hz), then every motor synchronised (all arrive at once), as a prosthesis controller that
 coordinates its digits does: the thumb's head start keeps the faster fingers from reaching the
@@ -104,6 +109,34 @@ class _Scripted(_Baseline):
         self.last_phase = 1.0
         self._env = base
         self._closures: dict[str, NDArray[np.float64]] = {}
+        #: Whether the env takes position targets (``action="position"``) instead of velocities.
+        self.position_actions = getattr(base, "action_kind", "velocity") == "position"
+        self._open = MotorModel(self.spec).preset_positions("open")
+        #: The motor positions (rad) commanded so far this episode (position actions).
+        self.commanded = self._open.copy()
+
+    def predict(
+        self,
+        observation: dict[str, NDArray],
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[NDArray, None]:
+        """The action for one observation: the baseline's velocities, or on an env of position
+        actions the positions they move the commanded motors to in one control period."""
+        action = self._action(observation)
+        if self.position_actions:
+            action = self._as_positions(action)
+        return action, None
+
+    def _as_positions(self, velocity: NDArray[np.float32]) -> NDArray[np.float32]:
+        n = len(self.low)
+        self.commanded = np.clip(
+            self.commanded + velocity[:n] * self.speed * self.dt, self.low, self.high
+        )
+        action = velocity.copy()
+        action[:n] = 2.0 * (self.commanded - self.low) / (self.high - self.low) - 1.0
+        return action
 
     def selected_grip(self) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
         """The user's precision grip, if one is selected this episode (the env's ``grip``):
@@ -125,6 +158,7 @@ class _Scripted(_Baseline):
         self.last_phase = phase
         if new:
             self.closing_steps = 0
+            self.commanded = self._open.copy()
         return new
 
     def _close(self, obs: dict[str, NDArray], target: NDArray[np.float64]) -> NDArray[np.float32]:

@@ -395,10 +395,10 @@ def contract_for_config(config: TrainConfig) -> ObservationContract | None:
     Raises:
         UnknownNameError, ConfigError: env settings the contract refuses (an unknown hand).
     """
-    from prosthesis_grasp._registration import ENV_IDS
+    from prosthesis_grasp._registration import VERSIONS
     from prosthesis_grasp.envs.contract import ObservationContract
 
-    if config.env_id not in ENV_IDS.values():
+    if config.env_id not in VERSIONS:
         return None
     return ObservationContract.for_env_kwargs(config.env_kwargs)
 

@@ -42,6 +42,7 @@ from numpy.typing import NDArray
 from tqdm import tqdm
 
 from prosthesis_grasp._checks import check_choice
+from prosthesis_grasp._registration import VERSIONS, latest_version, same_environment
 from prosthesis_grasp.envs.rewards import OUTCOMES
 from prosthesis_grasp.envs.visibility import VISIBILITY_BUCKETS, visibility_bucket
 from prosthesis_grasp.errors import ConfigError, DataFormatError, UnknownNameError
@@ -988,9 +989,13 @@ def resolve_agent(
 ) -> ResolvedAgent:
     """The agent :func:`evaluate` runs for these arguments, with its config (a policy is loaded).
 
+    A policy runs on ``env_id``, by default the latest version of the env it was trained on
+    (:func:`~prosthesis_grasp._registration.latest_version`), so that a policy and a baseline
+    evaluated with the defaults run by the same rules.
+
     Raises:
         ConfigError: both a policy and a baseline, a policy without its config, or an env id
-            other than the policy's.
+            that is not a version of the policy's env.
         UnknownNameError: an unknown baseline.
         PolicyNotFoundError: no policy at ``policy`` (or none shipped yet).
     """
@@ -1012,10 +1017,21 @@ def resolve_agent(
         )
     loaded = load_policy(policy)
     config = _policy_config(loaded.config_file, loaded.source)
-    if env_id is not None and env_id != config.env_id:
+    run_on = latest_version(config.env_id) if env_id is None else env_id
+    if not same_environment(config.env_id, run_on):
         raise ConfigError(
-            f"policy {loaded.name!r} was trained on {config.env_id!r}; got env id {env_id!r}"
+            f"policy {loaded.name!r} was trained on {config.env_id!r}; got env id {env_id!r} "
+            f"(a policy runs on any version of the env it was trained on: "
+            f"{', '.join(VERSIONS) if config.env_id in VERSIONS else config.env_id})"
         )
+    if run_on != config.env_id:
+        logger.info(
+            "policy %r was trained on %s and runs on %s (the versions differ in their reward only)",
+            loaded.name,
+            config.env_id,
+            run_on,
+        )
+        config = config.replace(env_id=run_on)
     monitor = loaded.source.parent / "monitor"
     return ResolvedAgent(
         spec=AgentSpec("ppo", None if policy is None else str(policy)),

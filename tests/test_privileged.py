@@ -40,7 +40,7 @@ def test_the_space_holds_the_state_and_no_camera_data() -> None:
     try:
         space = env.observation_space
         assert set(space.spaces) == {PRIVILEGED_KEY, "proprio", "task"}
-        assert space[PRIVILEGED_KEY].shape == (PRIVILEGED_SIZE,) == (28,)
+        assert space[PRIVILEGED_KEY].shape == (PRIVILEGED_SIZE,) == (29,)
         obs, _ = env.reset(seed=SEED)
         assert space.contains(obs)
     finally:
@@ -90,6 +90,7 @@ def test_values_match_the_simulation() -> None:
         np.testing.assert_array_equal(state[18:22], 0.0)
         np.testing.assert_allclose(state[22:25], [-1.0, -1.0, 0.0], atol=1e-6)
         np.testing.assert_allclose(state[25:28], 0.0, atol=1e-3)
+        assert state[28] == 0.0  # approach v2: the power grasp
     finally:
         env.close()
 
@@ -129,3 +130,16 @@ def test_bad_observation_settings_are_refused() -> None:
         pg.make_env("mia_grasp", objects=[OBJECT], observation="lidar")
     with pytest.raises(ConfigError, match=re.escape("observation='privileged' renders nothing")):
         _env(obs_images=True)
+
+
+def test_the_users_precision_grip_is_flagged() -> None:
+    # A thin short cylinder (19 x 67 mm) gets the precision grip with approach v2_grip.
+    env = pg.make_env(
+        "mia_grasp", objects=["cylinder_10"], observation="privileged", approach="v2_grip"
+    )
+    try:
+        obs, _ = env.reset(seed=SEED)
+        assert env.unwrapped.grip.name == "precision"
+        assert obs[PRIVILEGED_KEY][28] == 1.0
+    finally:
+        env.close()

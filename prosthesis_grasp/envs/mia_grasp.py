@@ -249,9 +249,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
     | ``depth`` | (H, W) | optional (``obs_images``): the wrist depth image (m, 0 = no return) |
     | ``rgb`` | (480, 640, 3) | optional (``obs_images``): the scene camera |
 
-    ``observation="privileged"`` (a teacher's observation): ``privileged`` (28,), the object's
+    ``observation="privileged"`` (a teacher's observation): ``privileged`` (29,), the object's
     pose, size and velocities in the hand frame, the contacts, the motors' targets and
-    tracking errors (:mod:`~prosthesis_grasp.envs.privileged`), with ``proprio`` and ``task``
+    tracking errors, the user's grip (:mod:`~prosthesis_grasp.envs.privileged`), with ``proprio`` and ``task``
     and without ``points``: nothing is rendered, and ``info["visible_fraction"]`` is NaN.
 
     ## Rewards
@@ -1133,6 +1133,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
                 self.judge.t_goal,
                 self.gate.state,
                 self.np_random,
+                self._grip.name == "precision",
             )
         )
         self._last_obs = obs

@@ -111,6 +111,7 @@ class ObservationFrame(NamedTuple):
         t_goal: time (s) the approach reaches its goal.
         trigger_state: the EMG trigger's state (``engaged`` without EMG).
         rng: the episode's generator (observation noise).
+        precision_grip: whether the user selected a precision grip this episode (``env.grip``).
     """
 
     scene: CompiledScene
@@ -121,6 +122,7 @@ class ObservationFrame(NamedTuple):
     t_goal: float
     trigger_state: TriggerState
     rng: np.random.Generator
+    precision_grip: bool = False
 
 
 class ObservationPart(Protocol):

@@ -21,7 +21,9 @@ in metres, radians and seconds:
 - 22-24: the motors' position targets, normalised to [-1, 1] over each motor's range;
 - 25-27: the motors' tracking errors: the angle each motor drives its primary joint to minus
   the joint's angle (a finger the object blocks lags its motor), as fractions of the motor's
-  range.
+  range;
+- 28: 1 when the user selected a precision grip this episode (``approach="v2_grip"``; a
+  prosthesis controller knows its user's grip pattern), else 0.
 
 The approach's phase and the time to the goal are in the ``task`` key, the joints' positions
 and velocities in ``proprio``, both kept beside it.
@@ -46,7 +48,7 @@ PRIVILEGED_KEY = "privileged"
 #: Finger groups in the contact flags' order (the palm follows).
 _GROUPS = ("thumb", "index", "mrl")
 #: Length of the vector (the list in the module docstring).
-PRIVILEGED_SIZE = 3 + 6 + 3 + 3 + 3 + len(_GROUPS) + 1 + 3 + 3
+PRIVILEGED_SIZE = 3 + 6 + 3 + 3 + 3 + len(_GROUPS) + 1 + 3 + 3 + 1
 #: The unit box's eight corners (signs of the half extents).
 _CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
 
@@ -109,6 +111,7 @@ class PrivilegedState:
                 flags,
                 (targets - self._centre) / self._half_range,
                 tracking / self._span,
+                [float(frame.precision_grip)],
             ]
         ).astype(np.float32)
 

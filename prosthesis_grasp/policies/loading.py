@@ -390,7 +390,9 @@ def _load_normalizer(norm_file: Path, model: Any) -> Any:
 
 def contract_for_config(config: TrainConfig) -> ObservationContract | None:
     """The observation contract of a training config's env: its ``env_kwargs`` over the env's
-    defaults (``None`` for an env id other than the grasp env's, whose contract is unknown).
+    defaults (``None`` for an env id other than the grasp env's, whose contract is unknown, and
+    for the privileged observation, which no real hand provides: a teacher's runs only in
+    simulation).
 
     Raises:
         UnknownNameError, ConfigError: env settings the contract refuses (an unknown hand).
@@ -398,7 +400,7 @@ def contract_for_config(config: TrainConfig) -> ObservationContract | None:
     from prosthesis_grasp._registration import VERSIONS
     from prosthesis_grasp.envs.contract import ObservationContract
 
-    if config.env_id not in VERSIONS:
+    if config.env_id not in VERSIONS or config.env_kwargs.get("observation", "camera") != "camera":
         return None
     return ObservationContract.for_env_kwargs(config.env_kwargs)
 

@@ -42,6 +42,7 @@ __all__ = [
     "ALGOS",
     "CONFIG_DIR",
     "DEFAULT_ENV_ID",
+    "EXTRACTORS",
     "VEC_ENVS",
     "TrainConfig",
     "check_block_types",
@@ -63,6 +64,8 @@ VEC_ENVS = ("dummy", "subproc")
 #: behaviour-cloning term on a recorded dataset, ``training/sac.py``), behaviour cloning and
 #: ACT-style action chunking offline from a recorded dataset (``training/offline.py``).
 ALGOS = ("ppo", "sac", "bc", "act")
+#: Features extractors a PPO config may name (``extractor``).
+EXTRACTORS = ("pointnet", "mlp")
 #: The config blocks and fields that belong to some learners only, and which.
 _ALGO_FIELDS = {
     "dataset": ("sac", "bc", "act"),
@@ -224,6 +227,9 @@ class TrainConfig:
         log_std_init: initial log standard deviation of the Gaussian policy.
         net_arch_pi: hidden widths of the policy head.
         net_arch_vf: hidden widths of the value head.
+        extractor: the features extractor: ``pointnet`` (the fused cloud's PointNet beside an
+            MLP on proprio and task) or ``mlp`` (every observation key flattened into one
+            vector: the privileged teacher's, whose observation has no cloud).
         point_hidden: widths of PointNet's per-point MLP.
         state_hidden: widths of the proprio + task MLP.
         checkpoint_freq: save a checkpoint every this many env steps (summed over envs).
@@ -289,6 +295,7 @@ class TrainConfig:
     log_std_init: float = 0.0
     net_arch_pi: tuple[int, ...] = (256, 128)
     net_arch_vf: tuple[int, ...] = (256, 128)
+    extractor: str = "pointnet"
     point_hidden: tuple[int, ...] = (64, 256)
     state_hidden: tuple[int, ...] = (64, 64)
     checkpoint_freq: int = 50_000
@@ -318,6 +325,13 @@ class TrainConfig:
         object.__setattr__(self, "env_variants", tuple(dict(v) for v in self.env_variants))
         _positive_int("n_envs", self.n_envs)
         check_choice("vec_env kind", self.vec_env, VEC_ENVS)
+        check_choice("extractor", self.extractor, EXTRACTORS)
+        privileged = self.env_kwargs.get("observation", "camera") == "privileged"
+        if privileged and self.extractor == "pointnet":
+            raise ConfigError(
+                "extractor 'pointnet' reads the fused cloud, which observation='privileged' does "
+                "not have; use extractor: mlp"
+            )
         if "points" in self.norm_obs_keys:
             raise ConfigError(
                 f"norm_obs_keys must not hold 'points' (the extractor reads its label channel "

@@ -99,20 +99,22 @@ def new_run_dir(root: Path, config: TrainConfig, seed: int) -> Path:
 
 
 def build_model(config: TrainConfig, venv: Any, seed: int, tensorboard_log: Path | None) -> Any:
-    """Return a new ``PPO`` with the PointNet extractor and the config's hyperparameters."""
+    """Return a new ``PPO`` with the config's extractor (PointNet, or SB3's flattening
+    ``CombinedExtractor`` for ``mlp``) and hyperparameters."""
     from stable_baselines3 import PPO
 
     from prosthesis_grasp.policies.pointnet import PointNetExtractor
 
-    policy_kwargs = {
-        "features_extractor_class": PointNetExtractor,
-        "features_extractor_kwargs": {
-            "point_hidden": list(config.point_hidden),
-            "state_hidden": list(config.state_hidden),
-        },
+    policy_kwargs: dict[str, Any] = {
         "net_arch": {"pi": list(config.net_arch_pi), "vf": list(config.net_arch_vf)},
         "log_std_init": config.log_std_init,
     }
+    if config.extractor == "pointnet":
+        policy_kwargs["features_extractor_class"] = PointNetExtractor
+        policy_kwargs["features_extractor_kwargs"] = {
+            "point_hidden": list(config.point_hidden),
+            "state_hidden": list(config.state_hidden),
+        }
     return PPO(
         "MultiInputPolicy",
         venv,
@@ -217,7 +219,11 @@ def write_contract(run_dir: Path, config: TrainConfig) -> Path | None:
     contract is unknown, nothing written)."""
     contract = contract_for_config(config)
     if contract is None:
-        logger.warning("no observation contract for env %s; none written", config.env_id)
+        logger.warning(
+            "no observation contract for env %s (%s observation); none written",
+            config.env_id,
+            config.env_kwargs.get("observation", "camera"),
+        )
         return None
     return contract.save(run_dir / CONTRACT_FILE)
 

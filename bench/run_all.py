@@ -127,6 +127,14 @@ BENCHES: tuple[Bench, ...] = (
         (r"^baseline one-box", r"^mean compile", r"^CoACD"),
     ),
     Bench(
+        "training",
+        "training.py",
+        ("--steps", "300", "--rounds", "3", "--train-steps", "8192"),
+        "the privileged teacher's env against the rendering env; PPO training steps/s against "
+        "n_envs x one env's",
+        (r"^\| (camera|privileged) ", r"^teacher / rendering", r"^training / "),
+    ),
+    Bench(
         "scaling",
         "scaling.py",
         ("--steps", "300", "--rounds", "3", "--k", "4"),

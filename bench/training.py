@@ -1,4 +1,4 @@
-"""Bench: the privileged teacher's env against the rendering env, in one process.
+"""Bench: the privileged teacher's env against the rendering env, and PPO's training throughput.
 
 The teacher-student pipeline trains its teacher on the privileged observation
 (``observation="privileged"``: the simulator's state, nothing rendered) because it is cheaper
@@ -11,14 +11,24 @@ change on the machine falls on both alike.
 
 Printed: steps/s of each, and the teacher's against the rendering env's (target >= 3).
 
-Run: ``MUJOCO_GL=egl .venv/bin/python bench/training.py [--steps 400] [--rounds 5]``
+With ``--train-steps N`` (> 0), then: PPO trains the teacher config (``configs/teacher.yaml``,
+its ``n_envs`` environments in subprocesses, one object per env as above) for N steps, and its
+steps/s over the learning (``train.json``: rollouts and updates, not the set-up) is printed
+against ``n_envs`` x the single privileged env's steps/s measured above (target >= 0.7: the
+learner's updates and the processes' traffic cost at most 30 %).
+
+Run: ``MUJOCO_GL=egl .venv/bin/python bench/training.py [--steps 400] [--rounds 5]
+[--train-steps 8192]``
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import tempfile
 import time
+from pathlib import Path
 from typing import Any
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -34,6 +44,8 @@ OBJECTS = ("can_00", "ball_00", "box_00", "mug_00", "bottle_01", "bowl_00")
 KINDS = ("camera", "privileged")
 #: The teacher's speed-up the pipeline is sized for (issue target).
 TARGET = 3.0
+#: Training steps/s against n_envs x one env's: the share PPO's updates and IPC may take.
+TRAIN_TARGET = 0.7
 
 
 class _Stepper:
@@ -74,6 +86,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400, help="steps per env per round")
     parser.add_argument("--rounds", type=int, default=5, help="rounds (the envs take turns)")
+    parser.add_argument(
+        "--train-steps", type=int, default=0, help="PPO steps on the teacher config (0: none)"
+    )
     args = parser.parse_args()
     load_before = os.getloadavg()[0]
     steppers = {kind: _Stepper(kind, seed=0) for kind in KINDS}
@@ -95,7 +110,37 @@ def main() -> None:
     ratio = medians["privileged"] / medians["camera"]
     verdict = "met" if ratio >= TARGET else "not met"
     print(f"teacher / rendering env: {ratio:.2f}x (target >= {TARGET:.0f}x: {verdict})")
+    if args.train_steps > 0:
+        _training_throughput(args.train_steps, medians["privileged"])
     print(f"load average: {load_before:.2f} before, {os.getloadavg()[0]:.2f} after")
+
+
+def _training_throughput(steps: int, single_env: float) -> None:
+    from prosthesis_grasp.training.config import load_config
+    from prosthesis_grasp.training.train import train
+
+    config = load_config("teacher")
+    config = config.replace(
+        env_kwargs={**config.env_kwargs, "objects": list(OBJECTS)},
+        eval_episodes=0,
+        checkpoint_freq=10 * steps,
+    )
+    with tempfile.TemporaryDirectory() as folder:
+        run = Path(folder) / "teacher"
+        train(config, steps, seed=0, out=run)
+        figures = json.loads((run / "train.json").read_text())
+    rate = float(figures["steps_per_s_this_call"])
+    ideal = config.n_envs * single_env
+    ratio = rate / ideal
+    verdict = "met" if ratio >= TRAIN_TARGET else "not met"
+    print(
+        f"PPO on the teacher config, {config.n_envs} {config.vec_env} envs, "
+        f"{figures['timesteps']} steps: {rate:.0f} steps/s"
+    )
+    print(
+        f"training / ({config.n_envs} x single env {single_env:.0f} steps/s): {ratio:.2f} "
+        f"(target >= {TRAIN_TARGET}: {verdict})"
+    )
 
 
 if __name__ == "__main__":

@@ -97,3 +97,24 @@ def test_reward_v1_judges_the_same_push_only_at_the_end() -> None:
     assert outcome == "push" and len(push) == len(never)
     # v1's push penalty is the common failure penalty, 1 (plus the step's shaped terms).
     assert -1.5 < push[-1] < -0.9
+
+
+def test_versions_differ_in_the_reward_only_and_evaluations_run_the_latest() -> None:
+    from prosthesis_grasp._registration import VERSIONS, latest_version, same_environment
+    from prosthesis_grasp.errors import ConfigError
+    from prosthesis_grasp.training.evaluation import resolve_agent
+
+    assert VERSIONS["prosthesis_grasp/MiaGrasp-v1"] == {"reward": "v1"}
+    assert latest_version("prosthesis_grasp/MiaGrasp-v1") == "prosthesis_grasp/MiaGrasp-v2"
+    assert latest_version("Other-v0") == "Other-v0"
+    assert same_environment("prosthesis_grasp/MiaGrasp-v1", "prosthesis_grasp/MiaGrasp-v2")
+    assert not same_environment("prosthesis_grasp/MiaGrasp-v1", "Other-v0")
+    # The shipped policy was trained on v1; evaluated with the defaults, it runs on v2, as the
+    # baselines do, and on v1 when asked.
+    shipped = resolve_agent()
+    assert shipped.config.env_id == "prosthesis_grasp/MiaGrasp-v2"
+    assert resolve_agent(baseline="close_at_goal").config.env_id == shipped.config.env_id
+    asked = resolve_agent(env_id="prosthesis_grasp/MiaGrasp-v1")
+    assert asked.config.env_id == "prosthesis_grasp/MiaGrasp-v1"
+    with pytest.raises(ConfigError, match="a policy runs on any version of the env it was"):
+        resolve_agent(env_id="CartPole-v1")

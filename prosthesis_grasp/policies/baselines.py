@@ -68,7 +68,8 @@ def _unwrapped(env: gym.Env) -> Any:
 
 
 class _Baseline:
-    """SB3's ``predict`` signature over one hook, :meth:`_action`."""
+    """SB3's ``predict`` signature over two hooks: :meth:`_action`, then :meth:`_sent` (what is
+    sent for it: the action itself unless a subclass converts it)."""
 
     def predict(
         self,
@@ -78,10 +79,13 @@ class _Baseline:
         deterministic: bool = False,
     ) -> tuple[NDArray, None]:
         """The action for one observation, and ``None`` for the (absent) recurrent state."""
-        return self._action(observation), None
+        return self._sent(self._action(observation)), None
 
     def _action(self, observation: dict[str, NDArray]) -> NDArray[np.float32]:
         raise NotImplementedError
+
+    def _sent(self, action: NDArray[np.float32]) -> NDArray[np.float32]:
+        return action
 
 
 class _Scripted(_Baseline):
@@ -115,21 +119,11 @@ class _Scripted(_Baseline):
         #: The motor positions (rad) commanded so far this episode (position actions).
         self.commanded = self._open.copy()
 
-    def predict(
-        self,
-        observation: dict[str, NDArray],
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[NDArray, None]:
-        """The action for one observation: the baseline's velocities, or on an env of position
-        actions the positions they move the commanded motors to in one control period."""
-        action = self._action(observation)
-        if self.position_actions:
-            action = self._as_positions(action)
-        return action, None
-
-    def _as_positions(self, velocity: NDArray[np.float32]) -> NDArray[np.float32]:
+    def _sent(self, velocity: NDArray[np.float32]) -> NDArray[np.float32]:
+        """The baseline's velocities, or on an env of position actions the positions they move
+        the commanded motors to in one control period."""
+        if not self.position_actions:
+            return velocity
         n = len(self.low)
         self.commanded = np.clip(
             self.commanded + velocity[:n] * self.speed * self.dt, self.low, self.high

@@ -113,6 +113,10 @@ class _Scripted(_Baseline):
         self.last_phase = 1.0
         self._env = base
         self._closures: dict[str, NDArray[np.float64]] = {}
+        #: The grip the user selected this episode, set by whoever steps an env that is not
+        #: this baseline's own (a vectorised env's worker, ``training/warmstart.py``);
+        #: ``None`` reads the env's ``grip``.
+        self.user_grip: Any = None
         #: Whether the env takes position targets (``action="position"``) instead of velocities.
         self.position_actions = getattr(base, "action_kind", "velocity") == "position"
         self._open = MotorModel(self.spec).preset_positions("open")
@@ -133,10 +137,11 @@ class _Scripted(_Baseline):
         return action
 
     def selected_grip(self) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
-        """The user's precision grip, if one is selected this episode (the env's ``grip``):
-        the motor positions it pre-shapes to during the reach and those it closes to; ``None``
-        for the power grasp (the baseline's own preset) or an env without grips."""
-        grip = getattr(self._env, "grip", None)
+        """The user's precision grip, if one is selected this episode (:attr:`user_grip`, else
+        the env's ``grip``): the motor positions it pre-shapes to during the reach and those it
+        closes to; ``None`` for the power grasp (the baseline's own preset) or an env without
+        grips."""
+        grip = self.user_grip if self.user_grip is not None else getattr(self._env, "grip", None)
         if grip is None or grip.name == "power":
             return None
         closed = self._closures.get(grip.preset)

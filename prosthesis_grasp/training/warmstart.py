@@ -80,6 +80,7 @@ def _demonstrations(
     successes = 0
     rounds = max(1, steps // n_envs)
     for _ in tqdm(range(rounds), desc=description, unit="step", unit_scale=n_envs, disable=None):
+        _tell_grips(venv, agents)
         act = np.stack(
             [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
         )
@@ -110,6 +111,17 @@ def _demonstrations(
         "episodes": int(done_arr.sum()),
         "successes": successes,
     }
+
+
+def _tell_grips(venv: Any, agents: list[Any]) -> None:
+    """Give each baseline the grip its env's user selected this episode: the baselines were
+    built on a probe env, not on the (possibly remote) envs they label, and a precision grip
+    changes what they do (``approach="v2_grip"``)."""
+    if not hasattr(agents[0], "user_grip"):
+        return
+    grips = venv.get_attr("grip")
+    for agent, grip in zip(agents, grips, strict=True):
+        agent.user_grip = grip
 
 
 def _aggregate(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:

@@ -1,6 +1,7 @@
 """The privileged teacher's config: a short PPO run on the privileged env completes, writes its
 run directory (without an observation contract: no real hand provides the state), loads and
-evaluates; a PointNet on an observation without a cloud is refused."""
+evaluates; a PointNet on an observation without a cloud is refused; the warm start's
+demonstrators close the grip of the env they label."""
 
 from __future__ import annotations
 
@@ -12,9 +13,11 @@ import pytest
 
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.policies.loading import load_policy
-from prosthesis_grasp.training.config import load_config
+from prosthesis_grasp.training.config import DEFAULT_ENV_ID, load_config
 from prosthesis_grasp.training.evaluation import evaluate
 from prosthesis_grasp.training.train import train
+from prosthesis_grasp.training.vec import make_vec_env
+from prosthesis_grasp.training.warmstart import _make_baselines, _tell_grips
 
 #: The shipped teacher config cut to a run of seconds: one env in this process, one object, one
 #: 64-step update, a small network.
@@ -57,3 +60,23 @@ def test_pointnet_on_the_privileged_observation_is_refused() -> None:
         match=re.escape("extractor 'pointnet' reads the fused cloud, which observation="),
     ):
         _config(extractor="pointnet")
+
+
+def test_the_warm_start_tells_each_demonstrator_its_envs_grip() -> None:
+    # The demonstrators are built on a probe env; each must close the grip its own env's user
+    # selected: the precision grip on the thin short cylinder (19 x 67 mm), the power grasp on
+    # the can.
+    kwargs = {"objects": ["can_00"], "observation": "privileged", "approach": "v2_grip"}
+    venv = make_vec_env(DEFAULT_ENV_ID, kwargs, 2, variants=[{}, {"objects": ["cylinder_10"]}])
+    try:
+        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        venv.seed(0)
+        venv.reset()
+        # Before they are told, both read the probe's grip: neither pre-shapes to a pinch.
+        assert [agent.selected_grip() is None for agent in agents] == [True, True]
+        _tell_grips(venv, agents)
+        assert [agent.user_grip.name for agent in agents] == ["power", "precision"]
+        assert agents[0].selected_grip() is None
+        assert agents[1].selected_grip() is not None
+    finally:
+        venv.close()

@@ -319,7 +319,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument(
         "--config",
         default="mia_grasp",
-        help="YAML config path or shipped name (mia_grasp, teacher, sac; offline_bc, offline_act)",
+        help=(
+            "YAML config path or shipped name (mia_grasp, teacher, teacher_bc, sac; "
+            "offline_bc, offline_act)"
+        ),
     )
     train.add_argument("--env", default=None, help="env id block of the config (if several)")
     train.add_argument(

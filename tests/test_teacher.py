@@ -10,13 +10,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch as th
 
 from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.policies.loading import load_policy
 from prosthesis_grasp.training.config import DEFAULT_ENV_ID, load_config
 from prosthesis_grasp.training.evaluation import evaluate
 from prosthesis_grasp.training.train import train
-from prosthesis_grasp.training.vec import make_vec_env
+from prosthesis_grasp.training.vec import make_single_env, make_vec_env
 from prosthesis_grasp.training.warmstart import _make_baselines, _tell_grips
 
 #: The shipped teacher config cut to a run of seconds: one env in this process, one object, one
@@ -78,5 +79,39 @@ def test_the_warm_start_tells_each_demonstrator_its_envs_grip() -> None:
         assert [agent.user_grip.name for agent in agents] == ["power", "precision"]
         assert agents[0].selected_grip() is None
         assert agents[1].selected_grip() is not None
+    finally:
+        venv.close()
+
+
+def test_the_imitations_own_optimizer_fits_the_actions_and_leaves_the_critic() -> None:
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from prosthesis_grasp.training.train import build_model
+    from prosthesis_grasp.training.warmstart import _demonstrations, _fit_policy
+
+    config = _config()
+    kwargs = config.env_kwargs
+    venv = VecNormalize(DummyVecEnv([lambda: make_single_env(DEFAULT_ENV_ID, kwargs)]))
+    try:
+        venv.seed(0)
+        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        demos = _demonstrations(venv, agents, 200, 0.99)
+        results = {}
+        for lr in (1e-3, None):
+            model = build_model(config, venv, seed=0, tensorboard_log=None)
+            critic = {
+                name: p.detach().clone()
+                for name, p in model.policy.named_parameters()
+                if name.startswith(("value_net.", "mlp_extractor.value_net.")) or name == "log_std"
+            }
+            rng = np.random.default_rng(0)
+            results[lr] = _fit_policy(model, demos, 30, 64, rng, lr)
+            params = dict(model.policy.named_parameters())
+            unchanged = [bool(th.equal(params[name], value)) for name, value in critic.items()]
+            # Its own optimizer moves only the actor; PPO's fits the values jointly.
+            assert all(unchanged) if lr else not all(unchanged)
+        (own_mse, own_value), (ppo_mse, ppo_value) = results[1e-3], results[None]
+        assert np.isnan(own_value) and np.isfinite(ppo_value)
+        assert own_mse < 0.5 * ppo_mse, results
     finally:
         venv.close()

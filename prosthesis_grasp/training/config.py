@@ -244,6 +244,10 @@ class TrainConfig:
             envs, the baseline labels the states it visits, the policy is refitted on all
             labels (0: behaviour cloning only).
         warm_start_dagger_steps: env steps (summed over envs) of each DAgger round.
+        warm_start_lr: step size of an Adam optimizer of the imitation's own, fitting the
+            actor's parameters to the action labels alone (the value head is fitted after it);
+            ``None``: PPO's optimizer at ``learning_rate`` on the actions and the values jointly
+            (the shipped policy's run).
         algo: the learner: ``ppo`` (online, the fields above), ``sac`` (online, with the
             hyperparameters of ``sac`` and ``bc``; of the fields above it uses the env's,
             ``n_envs``, ``vec_env``, the normalisation's, ``learning_rate``, ``batch_size``,
@@ -307,6 +311,7 @@ class TrainConfig:
     warm_start_epochs: int = 10
     warm_start_dagger_rounds: int = 0
     warm_start_dagger_steps: int = 0
+    warm_start_lr: float | None = None
     algo: str = "ppo"
     dataset: str | None = None
     offline: Mapping[str, Any] = field(default_factory=dict)
@@ -368,6 +373,8 @@ class TrainConfig:
         _positive_int("warm_start_epochs", self.warm_start_epochs)
         _positive_int("warm_start_dagger_rounds", self.warm_start_dagger_rounds, allow_zero=True)
         _positive_int("warm_start_dagger_steps", self.warm_start_dagger_steps, allow_zero=True)
+        if self.warm_start_lr is not None:
+            check_positive("warm_start_lr", self.warm_start_lr)
         if self.warm_start_dagger_rounds > 0 and self.warm_start_dagger_steps < self.n_envs:
             raise ConfigError(
                 f"warm_start_dagger_steps must be at least n_envs = {self.n_envs} with DAgger "

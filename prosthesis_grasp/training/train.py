@@ -247,6 +247,7 @@ def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> No
         config.env_kwargs,
         dagger_rounds=config.warm_start_dagger_rounds,
         dagger_steps=config.warm_start_dagger_steps,
+        lr=config.warm_start_lr,
     )
     _write_json(run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures})
     (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)

@@ -155,30 +155,55 @@ def _minibatches(
                 bar.update(1)
 
 
+def _actor_parameters(policy: Any) -> list[th.nn.Parameter]:
+    """The parameters that shape the policy's mean action: every one but the critic's (its
+    value head, a critic-only MLP branch or extractor) and the action's log std."""
+    critic = ("value_net.", "mlp_extractor.value_net.", "vf_features_extractor.")
+    return [
+        p
+        for name, p in policy.named_parameters()
+        if not name.startswith(critic) and name != "log_std"
+    ]
+
+
 def _fit_policy(
-    model: Any, demos: dict[str, Any], epochs: int, batch_size: int, rng: np.random.Generator
+    model: Any,
+    demos: dict[str, Any],
+    epochs: int,
+    batch_size: int,
+    rng: np.random.Generator,
+    lr: float | None = None,
 ) -> tuple[float, float]:
-    """Fit the policy's mean action to the labels and its value to the returns (MSE, jointly);
-    return the last minibatch's action and value losses."""
+    """Fit the policy's mean action to the labels; return the last minibatch's action and value
+    losses.
+
+    With ``lr``, an Adam optimizer of its own at that step size fits the actor's parameters to
+    the actions alone (the value loss is NaN: :func:`_fit_value` fits the value head after it).
+    Without, PPO's optimizer at PPO's step size fits the actions and the values jointly: the
+    two losses then share one gradient-norm clip, and returns far larger than the actions'
+    unit scale take most of it.
+    """
     policy = model.policy
     policy.set_training_mode(True)
-    optimizer = policy.optimizer
+    joint = lr is None
+    optimizer = policy.optimizer if lr is None else th.optim.Adam(_actor_parameters(policy), lr=lr)
     action_loss = value_loss = float("nan")
     batches = _minibatches(demos, epochs, batch_size, rng, "warm start: imitation fit")
     for obs, idx in batches:
         target = th.as_tensor(demos["actions"][idx])
-        returns = th.as_tensor(demos["returns"][idx])
-        distribution = policy.get_distribution(obs)
-        mean = distribution.distribution.mean
-        values = policy.predict_values(obs).flatten()
+        mean = policy.get_distribution(obs).distribution.mean
         loss_a = th.mean((mean - target) ** 2)
-        loss_v = th.mean((values - returns) ** 2)
-        loss = loss_a + 0.5 * loss_v
+        loss = loss_a
+        if joint:
+            returns = th.as_tensor(demos["returns"][idx])
+            loss_v = th.mean((policy.predict_values(obs).flatten() - returns) ** 2)
+            loss = loss_a + 0.5 * loss_v
+            value_loss = float(loss_v.detach())
         optimizer.zero_grad()
         loss.backward()
         th.nn.utils.clip_grad_norm_(policy.parameters(), model.max_grad_norm)
         optimizer.step()
-        action_loss, value_loss = float(loss_a.detach()), float(loss_v.detach())
+        action_loss = float(loss_a.detach())
     return action_loss, value_loss
 
 
@@ -219,9 +244,13 @@ def warm_start(
     value_epochs: int = 20,
     dagger_rounds: int = 0,
     dagger_steps: int = 0,
+    lr: float | None = None,
 ) -> dict[str, Any]:
     """Collect ``steps`` demonstration steps from ``baseline``, fit ``model.policy`` to them,
     then run ``dagger_rounds`` DAgger rounds of ``dagger_steps`` steps each.
+
+    ``lr`` is the imitation's own Adam step size (``None``: PPO's optimizer, jointly with the
+    values; see :func:`_fit_policy`).
 
     ``env_id`` and ``env_kwargs`` are the training envs' (the baselines are built on one).
 
@@ -247,7 +276,7 @@ def warm_start(
         demos["successes"],
     )
     rng = np.random.default_rng(int(model.seed or 0))
-    action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng)
+    action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng, lr)
     logger.info("warm start: imitation fit, action MSE %.4f", action_loss)
     rounds = []
     for k in range(dagger_rounds):
@@ -274,7 +303,7 @@ def warm_start(
             visited["successes"],
         )
         demos = _aggregate(demos, visited)
-        action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng)
+        action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng, lr)
         logger.info(
             "warm start: refit on %d labels, action MSE %.4f", len(demos["actions"]), action_loss
         )

@@ -48,3 +48,8 @@ prosthesis_grasp/MiaGrasp-v2:
   warm_start_epochs: 10
   warm_start_dagger_rounds: 1
   warm_start_dagger_steps: 12000
+  # The imitation's own Adam at 1e-3 on the actions alone (the value head after it): PPO's
+  # optimizer at its fine-tuning step size (3e-5), sharing a gradient clip with the values'
+  # loss, left the imitation at an action MSE of 0.043 (0.092 after DAgger) and the imitating
+  # policy at 56 successes in 154 episodes, where close_at_goal had 299 in 341.
+  warm_start_lr: 1.0e-3

@@ -87,7 +87,7 @@ def test_the_imitations_own_optimizer_fits_the_actions_and_leaves_the_critic() -
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
     from prosthesis_grasp.training.train import build_model
-    from prosthesis_grasp.training.warmstart import _demonstrations, _fit_policy
+    from prosthesis_grasp.training.warmstart import _demonstrations, _fit_policy, _fit_set
 
     config = _config()
     kwargs = config.env_kwargs
@@ -95,7 +95,7 @@ def test_the_imitations_own_optimizer_fits_the_actions_and_leaves_the_critic() -
     try:
         venv.seed(0)
         agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
-        demos = _demonstrations(venv, agents, 200, 0.99)
+        demos = _fit_set(venv, _demonstrations(venv, agents, 200, 0.99))
         results = {}
         for lr in (1e-3, None):
             model = build_model(config, venv, seed=0, tensorboard_log=None)
@@ -113,5 +113,36 @@ def test_the_imitations_own_optimizer_fits_the_actions_and_leaves_the_critic() -
         (own_mse, own_value), (ppo_mse, ppo_value) = results[1e-3], results[None]
         assert np.isnan(own_value) and np.isfinite(ppo_value)
         assert own_mse < 0.5 * ppo_mse, results
+    finally:
+        venv.close()
+
+
+def test_demonstrations_are_normalised_with_the_statistics_of_the_fits_time() -> None:
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from prosthesis_grasp.training.warmstart import _demonstrations, _fit_set
+
+    kwargs = _config().env_kwargs
+    venv = VecNormalize(
+        DummyVecEnv([lambda: make_single_env(DEFAULT_ENV_ID, kwargs)]),
+        norm_obs_keys=["privileged", "proprio", "task"],
+    )
+    try:
+        venv.seed(0)
+        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        demos = _demonstrations(venv, agents, 100, 0.99)
+        early = _fit_set(venv, demos)["obs"]["privileged"]
+        _demonstrations(venv, agents, 100, 0.99)  # the statistics move on
+        late = _fit_set(venv, demos)["obs"]["privileged"]
+        # Kept raw: the first state is the first reset's observation, whatever the statistics.
+        probe = make_single_env(DEFAULT_ENV_ID, kwargs)
+        first, _ = probe.reset(seed=0)
+        probe.close()
+        np.testing.assert_allclose(demos["obs"]["privileged"][0], first["privileged"], atol=1e-6)
+        # Normalised at the fit with the statistics of then, which the policy meets.
+        rms = venv.obs_rms["privileged"]
+        expected = (demos["obs"]["privileged"] - rms.mean) / np.sqrt(rms.var + venv.epsilon)
+        np.testing.assert_allclose(late, np.clip(expected, -10.0, 10.0), atol=1e-4)
+        assert not np.allclose(early, late, atol=1e-3)
     finally:
         venv.close()

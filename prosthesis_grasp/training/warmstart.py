@@ -2,10 +2,13 @@
 
 PPO from a random policy spends most of a small CPU budget discovering when to close; the
 scripted baselines already close at the right moment. The warm start drives the training envs
-with a baseline (through the same ``VecNormalize`` wrapper, so the normalisation statistics and
-the observations are those PPO then sees), fits the policy's mean action to the baseline's
-actions (mean squared error) and the value head to the demonstrations' discounted returns,
-then hands the policy to PPO, which improves on it. Deterministic for a seed.
+with a baseline (through the same ``VecNormalize`` wrapper, whose statistics PPO then keeps),
+fits the policy's mean action to the baseline's actions (mean squared error) and the value head
+to the demonstrations' discounted returns, then hands the policy to PPO, which improves on it.
+Each fit normalises every kept state with the statistics of its time (those the policy then
+meets), not with those of the moment it was recorded: fitted closely enough, a policy learns
+the early, still-moving normalisation's inputs and fails on the same states normalised later.
+Deterministic for a seed.
 
 Behaviour cloning alone learns the baseline's actions on the baseline's own states; the
 imitation's small errors (a finger drifting closed on the approach, a late start of the
@@ -71,11 +74,15 @@ def _demonstrations(
     The envs are driven by the baselines themselves, or by ``actor`` (the policy being fitted:
     deterministic actions on the normalised observations) for DAgger's rounds. A progress bar
     labelled ``description`` counts the steps on a terminal.
+
+    The observations and rewards are kept as the envs gave them, before ``VecNormalize``:
+    its statistics move while the demonstrations run, and :func:`_fit_set` normalises every
+    labelled state with those of the fit's time, which the policy then meets.
     """
     n_envs = venv.num_envs
     obs = venv.reset()
     raw = venv.get_original_obs()
-    observations: dict[str, list[np.ndarray]] = {key: [] for key in obs}
+    observations: dict[str, list[np.ndarray]] = {key: [] for key in raw}
     actions, rewards, dones = [], [], []
     successes = 0
     rounds = max(1, steps // n_envs)
@@ -84,32 +91,48 @@ def _demonstrations(
         act = np.stack(
             [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
         )
-        for key, value in obs.items():
+        for key, value in raw.items():
             observations[key].append(np.asarray(value, dtype=np.float32).copy())
         actions.append(act.astype(np.float32))
         drive = act if actor is None else actor.predict(obs, deterministic=True)[0]
-        obs, reward, done, infos = venv.step(np.asarray(drive, dtype=np.float32))
+        obs, _, done, infos = venv.step(np.asarray(drive, dtype=np.float32))
         raw = venv.get_original_obs()
-        rewards.append(np.asarray(reward, dtype=np.float64))
+        rewards.append(np.asarray(venv.get_original_reward(), dtype=np.float64))
         dones.append(np.asarray(done, dtype=bool))
         successes += sum(
             bool(info.get("is_success")) for info, d in zip(infos, done, strict=True) if d
         )
-    # Discounted returns per env stream, cut at episode ends (the last, unfinished stretch is
-    # bootstrapped with zero: the value fit only needs to be roughly right before PPO).
-    reward_arr, done_arr = np.stack(rewards), np.stack(dones)
-    returns = np.zeros_like(reward_arr)
-    running = np.zeros(n_envs)
-    for t in range(len(reward_arr) - 1, -1, -1):
-        running = reward_arr[t] + gamma * running * (~done_arr[t])
-        returns[t] = running
-    flat = {key: np.concatenate(values) for key, values in observations.items()}
+    done_arr = np.stack(dones)
     return {
-        "obs": flat,
+        "obs": {key: np.concatenate(values) for key, values in observations.items()},
         "actions": np.concatenate(actions),
-        "returns": returns.reshape(-1).astype(np.float32),
+        # Per set of demonstrations: (steps, envs) streams, for the returns at fit time.
+        "rewards": [np.stack(rewards)],
+        "dones": [done_arr],
+        "gamma": gamma,
         "episodes": int(done_arr.sum()),
         "successes": successes,
+    }
+
+
+def _fit_set(venv: Any, demos: dict[str, Any]) -> dict[str, Any]:
+    """The demonstrations as the policy meets them now: observations normalised with the
+    envs' current statistics, and the discounted returns of the rewards normalised so, per env
+    stream and cut at episode ends (the last, unfinished stretch of a stream is bootstrapped
+    with zero: the value fit only needs to be roughly right before PPO)."""
+    returns = []
+    for reward_arr, done_arr in zip(demos["rewards"], demos["dones"], strict=True):
+        scaled = venv.normalize_reward(reward_arr).astype(np.float64)
+        out = np.zeros_like(scaled)
+        running = np.zeros(scaled.shape[1])
+        for t in range(len(scaled) - 1, -1, -1):
+            running = scaled[t] + demos["gamma"] * running * (~done_arr[t])
+            out[t] = running
+        returns.append(out.reshape(-1))
+    return {
+        "obs": venv.normalize_obs(demos["obs"]),
+        "actions": demos["actions"],
+        "returns": np.concatenate(returns).astype(np.float32),
     }
 
 
@@ -129,7 +152,9 @@ def _aggregate(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
     return {
         "obs": {k: np.concatenate([a["obs"][k], b["obs"][k]]) for k in a["obs"]},
         "actions": np.concatenate([a["actions"], b["actions"]]),
-        "returns": np.concatenate([a["returns"], b["returns"]]),
+        "rewards": a["rewards"] + b["rewards"],
+        "dones": a["dones"] + b["dones"],
+        "gamma": a["gamma"],
         "episodes": a["episodes"] + b["episodes"],
     }
 
@@ -276,7 +301,7 @@ def warm_start(
         demos["successes"],
     )
     rng = np.random.default_rng(int(model.seed or 0))
-    action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng, lr)
+    action_loss, value_loss = _fit_policy(model, _fit_set(venv, demos), epochs, batch_size, rng, lr)
     logger.info("warm start: imitation fit, action MSE %.4f", action_loss)
     rounds = []
     for k in range(dagger_rounds):
@@ -303,7 +328,9 @@ def warm_start(
             visited["successes"],
         )
         demos = _aggregate(demos, visited)
-        action_loss, value_loss = _fit_policy(model, demos, epochs, batch_size, rng, lr)
+        action_loss, value_loss = _fit_policy(
+            model, _fit_set(venv, demos), epochs, batch_size, rng, lr
+        )
         logger.info(
             "warm start: refit on %d labels, action MSE %.4f", len(demos["actions"]), action_loss
         )
@@ -311,7 +338,7 @@ def warm_start(
     # them noise that walks the imitated policy away (measured: with the value fitted jointly
     # only, deterministic success falls from the baseline's level to 17 % within 40k steps).
     if value_epochs > 0:
-        value_loss = _fit_value(model, demos, value_epochs, batch_size, rng)
+        value_loss = _fit_value(model, _fit_set(venv, demos), value_epochs, batch_size, rng)
     return {
         "steps": float(len(demos["actions"])),
         "episodes": float(demos["episodes"]),

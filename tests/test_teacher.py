@@ -146,3 +146,35 @@ def test_demonstrations_are_normalised_with_the_statistics_of_the_fits_time() ->
         assert not np.allclose(early, late, atol=1e-3)
     finally:
         venv.close()
+
+
+def test_dagger_labels_on_position_actions_move_from_where_the_policy_left_the_motors() -> None:
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from prosthesis_grasp.training.warmstart import _demonstrations
+
+    kwargs = _config().env_kwargs
+    venv = VecNormalize(
+        DummyVecEnv([lambda: make_single_env(DEFAULT_ENV_ID, kwargs)]), norm_obs=False
+    )
+
+    class MidRange:
+        """An actor holding every motor at the middle of its range, where no baseline goes."""
+
+        def predict(self, obs: dict, deterministic: bool = True) -> tuple[np.ndarray, None]:
+            return np.zeros((1, 3), np.float32), None
+
+    try:
+        venv.seed(0)
+        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        visited = _demonstrations(venv, agents, 120, 0.99, actor=MidRange())
+        # A label is one control period of the baseline's motion from the targets the policy
+        # set (the privileged state's normalised targets, 22-24), never a jump to where the
+        # baseline alone would have its motors (open while it holds, far from mid-range).
+        agent = agents[0]
+        step = 2.0 * agent.speed * agent.dt / (agent.high - agent.low)
+        gap = np.abs(visited["actions"] - visited["obs"]["privileged"][:, 22:25])
+        assert np.all(gap <= step + 1e-4), gap.max(axis=0)
+        assert np.any(gap > 0.5 * step)  # and the baseline does move them
+    finally:
+        venv.close()

@@ -646,6 +646,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
         return self.gate.trigger
 
     @property
+    def motor_targets(self) -> NDArray[np.float64]:
+        """The motors' position targets (rad, a copy): where the last actions sent them. An
+        agent that labels states another one drove (DAgger's demonstrator) reads them here."""
+        return np.array(self.motors.targets, dtype=float)
+
+    @property
     def grip(self) -> Grip:
         """The grip the simulated user selected for this episode (``info["grip"]`` names it):
         the power grasp unless the approach selects a precision grip (``approach="v2_grip"``),

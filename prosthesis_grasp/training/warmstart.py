@@ -88,6 +88,8 @@ def _demonstrations(
     rounds = max(1, steps // n_envs)
     for _ in tqdm(range(rounds), desc=description, unit="step", unit_scale=n_envs, disable=None):
         _tell_grips(venv, agents)
+        if actor is not None:
+            _tell_targets(venv, agents)
         act = np.stack(
             [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
         )
@@ -113,6 +115,18 @@ def _demonstrations(
         "episodes": int(done_arr.sum()),
         "successes": successes,
     }
+
+
+def _tell_targets(venv: Any, agents: list[Any]) -> None:
+    """Give each baseline on position actions its env's motor targets: a baseline sends the
+    targets it commanded last plus one period of its velocities, and in DAgger's rounds the
+    policy, not the baseline, moved them (unsynchronised, a baseline's labels ramp from where
+    it alone would be, not from where the policy left the motors)."""
+    if not getattr(agents[0], "position_actions", False):
+        return
+    targets = venv.get_attr("motor_targets")
+    for agent, target in zip(agents, targets, strict=True):
+        agent.commanded = np.asarray(target, dtype=float).copy()
 
 
 def _fit_set(venv: Any, demos: dict[str, Any]) -> dict[str, Any]:

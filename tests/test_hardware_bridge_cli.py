@@ -281,23 +281,24 @@ def test_a_serial_port_hand_runs_the_loop_on_a_replayed_camera(capsys, tmp_path)
     from prosthesis_grasp.hardware.sim_hand import FirstOrderPlant, SimulatedMiaFirmware
     from prosthesis_grasp.hardware.transport import open_pty_pair
 
+    # Timeouts a loaded CI machine keeps (the heartbeat's default, 0.3 s, is the hand's; the
+    # neighbouring tests use the same): this test is about the serial code path.
+    tolerant = ["--watchdog", "1", "--heartbeat-timeout", "1"]
     rec = tmp_path / "rec"
-    assert main(["bridge", "--duration", "2.5", "--record", str(rec), "--watchdog", "1"]) == 0
+    assert main(["bridge", "--duration", "2.5", "--record", str(rec), *tolerant]) == 0
     n_frames = len(list((rec / "frames").iterdir()))
     capsys.readouterr()
     master, path = open_pty_pair()
     firmware = SimulatedMiaFirmware(FirstOrderPlant(), master).start()
     try:
         argv = ["bridge", "--hand", f"serial:{path}", "--camera", f"replay:{rec}"]
-        argv += ["--duration", "10", "--policy", "close_at_goal", "--watchdog", "1"]
-        start = time.monotonic()
+        argv += ["--duration", "10", "--policy", "close_at_goal", *tolerant]
         assert main(argv) == 0
-        elapsed = time.monotonic() - start
     finally:
         firmware.close()
     out = capsys.readouterr().out
-    assert out.startswith(f"{n_frames + 1} cycles at 20 Hz")  # the recording, then its end
-    assert elapsed < 8.0  # ended with the recording, not after 10 s
+    # The recording's frames, then its end: ended with the recording, not after 10 s (200).
+    assert out.startswith(f"{n_frames + 1} cycles at 20 Hz")
     assert firmware.malformed == 0
     # The policy saw the object in the replayed frames and closed: MRL targets beyond open
     # reached the hand.

@@ -110,7 +110,7 @@ def test_candidates_are_cached_on_disk_and_read_back_equal(env: MiaGraspEnv) -> 
 
 
 def test_v2_reset_reports_the_grasp_and_plans_a_straight_final_segment() -> None:
-    environment = make_env("mia_grasp", objects=["can_01", "mug_00"])
+    environment = make_env("mia_grasp", objects=["can_01", "mug_00"], approach="v2")
     u = environment.unwrapped
     assert u.approach.name == "v2"
     _, info = environment.reset(seed=11)

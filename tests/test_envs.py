@@ -46,12 +46,13 @@ def run_episode(env: gym.Env, agent, seed: int) -> tuple[list[dict], list[float]
 
 
 def test_registered_once_and_make_env_is_an_alias() -> None:
-    assert "prosthesis_grasp/MiaGrasp-v2" in gym.registry
+    assert "prosthesis_grasp/MiaGrasp-v3" in gym.registry
+    assert "prosthesis_grasp/MiaGrasp-v2" in gym.registry  # approach v2
     assert "prosthesis_grasp/MiaGrasp-v1" in gym.registry  # reward v1, the shipped policy's
     assert "prosthesis_grasp/MiaGrasp-v0" not in gym.registry  # v1 replaced it
     a = prosthesis_grasp.make_env("mia_grasp", objects=["can_00"])
-    b = gym.make("prosthesis_grasp/MiaGrasp-v2", objects=["can_00"])
-    assert a.spec is not None and a.spec.id == "prosthesis_grasp/MiaGrasp-v2"
+    b = gym.make("prosthesis_grasp/MiaGrasp-v3", objects=["can_00"])
+    assert a.spec is not None and a.spec.id == "prosthesis_grasp/MiaGrasp-v3"
     assert isinstance(a.unwrapped, MiaGraspEnv) and isinstance(b.unwrapped, MiaGraspEnv)
     assert a.spec is not None and a.spec.max_episode_steps == 400
     with pytest.raises(UnknownNameError, match="no environment 'mia_push'"):

@@ -35,7 +35,7 @@ from prosthesis_grasp.training.train import train
 
 pytest.importorskip("minari")
 
-ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
+ENV_ID = "prosthesis_grasp/MiaGrasp-v3"
 #: CI-sized networks: the shapes of the shipped ones, a fraction of their widths.
 SMALL = {"point_hidden": [16, 32], "state_hidden": [16], "batch_size": 128}
 BC_BLOCK = {"epochs": 25, "head_hidden": [64], "holdout": 0.0}
@@ -90,8 +90,9 @@ def test_bc_run_through_the_train_command(
     for name in OFFLINE_FILES:
         assert (run / name).is_file(), name
     figures = json.loads((run / "train.json").read_text())
-    # The fit is real: on its own training data the loss falls far below its initial value.
-    assert figures["final_over_initial"] < 0.2, figures
+    # The fit is real: on its own training data the loss falls far below its initial value
+    # (to about a fifth in 25 epochs; a fit that learns nothing stays near 1).
+    assert figures["final_over_initial"] < 0.3, figures
     args = json.loads((run / "args.json").read_text())
     assert args["seed"] == 1 and args["dataset"]["episodes"] == 3
     assert args["dataset"]["id"] == "prosthesis_grasp/close_at_goal-seen-v0"

@@ -32,7 +32,7 @@ from prosthesis_grasp.training.vec import make_single_env
 pytest.importorskip("minari")
 
 AGENT = "close_at_goal"
-ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
+ENV_ID = "prosthesis_grasp/MiaGrasp-v3"
 #: The shipped baseline config's env settings (``mia_grasp.yaml``), with the split.
 ENV_KWARGS = {"split": "seen", "n_points": 256, "n_imagined": 64, "control_hz": 20.0}
 DATASET_ID = f"prosthesis_grasp/{AGENT}-seen-v0"
@@ -198,7 +198,7 @@ def test_metadata_names_the_env_agent_plan_and_episodes(
     assert info["env_id"] == ENV_ID
     assert info["env_kwargs"] == ENV_KWARGS
     assert info["agent"] == {"name": AGENT, "kind": "baseline", "source": AGENT}
-    assert (info["approach"], info["split"], info["split_kind"]) == ("v2", "seen", "instance")
+    assert (info["approach"], info["split"], info["split_kind"]) == ("v2_grip", "seen", "instance")
     assert info["protocol"] == {
         "version": 2,
         "objects": _objects(2),

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -99,20 +100,36 @@ def test_reward_v1_judges_the_same_push_only_at_the_end() -> None:
     assert -1.5 < push[-1] < -0.9
 
 
-def test_versions_differ_in_the_reward_only_and_evaluations_run_the_latest() -> None:
+def test_versions_differ_in_reward_and_approach_only_and_evaluations_run_the_latest() -> None:
     from prosthesis_grasp._registration import VERSIONS, latest_version, same_environment
     from prosthesis_grasp.errors import ConfigError
     from prosthesis_grasp.training.evaluation import resolve_agent
 
-    assert VERSIONS["prosthesis_grasp/MiaGrasp-v1"] == {"reward": "v1"}
-    assert latest_version("prosthesis_grasp/MiaGrasp-v1") == "prosthesis_grasp/MiaGrasp-v2"
+    assert VERSIONS["prosthesis_grasp/MiaGrasp-v1"] == {"reward": "v1", "approach": "v2"}
+    assert VERSIONS["prosthesis_grasp/MiaGrasp-v2"] == {"approach": "v2"}
+    assert VERSIONS["prosthesis_grasp/MiaGrasp-v3"] == {}
+    assert latest_version("prosthesis_grasp/MiaGrasp-v1") == "prosthesis_grasp/MiaGrasp-v3"
     assert latest_version("Other-v0") == "Other-v0"
-    assert same_environment("prosthesis_grasp/MiaGrasp-v1", "prosthesis_grasp/MiaGrasp-v2")
+    assert same_environment("prosthesis_grasp/MiaGrasp-v1", "prosthesis_grasp/MiaGrasp-v3")
     assert not same_environment("prosthesis_grasp/MiaGrasp-v1", "Other-v0")
-    # The shipped policy was trained on v1; evaluated with the defaults, it runs on v2, as the
+    # Each registered version makes the approach and reward it names; v3 the class defaults.
+    made = {}
+    for env_id in VERSIONS:
+        env = gym.make(env_id, objects=["can_00"])
+        try:
+            base = env.unwrapped
+            made[env_id] = (base.approach.name, base.reward_config)
+        finally:
+            env.close()
+    assert made == {
+        "prosthesis_grasp/MiaGrasp-v1": ("v2", REWARDS["v1"]),
+        "prosthesis_grasp/MiaGrasp-v2": ("v2", REWARDS["v2"]),
+        "prosthesis_grasp/MiaGrasp-v3": ("v2_grip", REWARDS["v2"]),
+    }
+    # The shipped policy was trained on v1; evaluated with the defaults, it runs on v3, as the
     # baselines do, and on v1 when asked.
     shipped = resolve_agent()
-    assert shipped.config.env_id == "prosthesis_grasp/MiaGrasp-v2"
+    assert shipped.config.env_id == "prosthesis_grasp/MiaGrasp-v3"
     assert resolve_agent(baseline="close_at_goal").config.env_id == shipped.config.env_id
     asked = resolve_agent(env_id="prosthesis_grasp/MiaGrasp-v1")
     assert asked.config.env_id == "prosthesis_grasp/MiaGrasp-v1"

@@ -270,7 +270,7 @@ def test_dataset_of_another_observation_contract_is_refused(demos: Path, tmp_pat
     text = str(info.value)
     assert text.startswith(
         f"dataset {str(next(demos.glob('**/data')))!r} does not match the "
-        "config's env: the dataset's env prosthesis_grasp/MiaGrasp-v2 with "
+        "config's env: the dataset's env prosthesis_grasp/MiaGrasp-v3 with "
     )
     assert "observes 'points' (320, 5)" in text and "observes 'points' (192, 5)" in text
     # Refused before anything stays behind.

@@ -25,7 +25,7 @@ from prosthesis_grasp.training.evaluation import EvalResult, evaluate, make_plan
 from prosthesis_grasp.training.report import markdown_table, wilson_interval
 from prosthesis_grasp.training.train import train
 
-ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
+ENV_ID = "prosthesis_grasp/MiaGrasp-v3"
 #: The env's keyword arguments, in the order the error message lists them.
 ENV_KWARGS = (
     "hand, split, split_kind, objects, camera, render_size, control_hz, n_points, n_imagined, "
@@ -84,7 +84,7 @@ def test_cli_config_without_its_env_id_block(
     assert capsys.readouterr().err == (
         f"prosthesis-grasp: error: config {str(config)!r} has hyperparameters at the top level "
         "(learning_rate, n_envs); a config maps env ids to blocks (rl-baselines3-zoo style): "
-        "put them under 'prosthesis_grasp/MiaGrasp-v2:'\n"
+        "put them under 'prosthesis_grasp/MiaGrasp-v3:'\n"
     )
     assert not (tmp_path / "run").exists()
 
@@ -146,7 +146,7 @@ def test_env_kwargs_follow_the_constructor() -> None:
         UnknownNameError,
         match=re.escape(
             "no env id 'prosthesis_grasp/Nope-v0'; env ids are: prosthesis_grasp/MiaGrasp-v1, "
-            + ENV_ID
+            "prosthesis_grasp/MiaGrasp-v2, " + ENV_ID
         ),
     ):
         TrainConfig(env_id="prosthesis_grasp/Nope-v0")

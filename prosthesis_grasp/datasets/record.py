@@ -344,7 +344,8 @@ def record_demonstrations(
         episodes: target episodes (see above).
         split: ``seen`` or ``unseen`` objects.
         split_kind: ``instance`` or ``category`` (default: the config's).
-        approach: the simulated user's approach, ``v2`` or ``seed004`` (default: the config's).
+        approach: the simulated user's approach, a name in ``envs.approach.APPROACHES``
+            (default: the config's).
         task: ``grasp`` or ``handover`` (default: the config's).
         handover: the handover's mode, ``static`` or ``dynamic`` (with ``task="handover"``).
         objects: the plan's objects, a subset of the split's.

@@ -8,8 +8,8 @@
 (``visibility.py``, ``info["visible_fraction"]``).
 
 ``prosthesis_grasp.make_env("mia_grasp", **kwargs)`` is a thin alias of
-``gymnasium.make("prosthesis_grasp/MiaGrasp-v2", **kwargs)``; ``MiaGrasp-v1`` (reward v1, the
-shipped policy's) stays registered.
+``gymnasium.make("prosthesis_grasp/MiaGrasp-v3", **kwargs)``; ``MiaGrasp-v2`` (approach v2)
+and ``MiaGrasp-v1`` (approach v2 and reward v1, the shipped policy's) stay registered.
 """
 
 from __future__ import annotations

@@ -206,9 +206,12 @@ class MiaGraspEnv(gym.Env, EzPickle):
     imagined cloud, seed 004 5.2) and its proprioception. An optional EMG trigger gates closing
     as a prosthesis user would.
     The approach is the ``approach`` argument's (:mod:`~prosthesis_grasp.envs.approach`). With
-    ``v2`` (the default) the goal is the best-scored grasp candidate of the object's geometry
-    that suits the start, reached through a pre-grasp pose 6-8 cm out with the rotation done,
-    then straight in (``info["grasp"]``, ``info["approach_resamples"]``). With ``seed004``
+    ``v2`` the goal is the best-scored grasp candidate of the object's geometry that suits the
+    start, reached through a pre-grasp pose 6-8 cm out with the rotation done, then straight
+    in (``info["grasp"]``, ``info["approach_resamples"]``). ``v2_grip`` (the default) is that
+    approach with the closing sweep in the score and, on low or thin short objects, the
+    user's choice of a precision grip, the hand pre-shaped to a pinch (``info["grip"]``,
+    :attr:`grip`). With ``seed004``
     (``DEFAULT_TRAJECTORY``) objects at least 10 cm tall are met from the side at
     three quarters of their height, lower ones with the palm tilted 0.7 rad from facing down
     (the thumb's side up), so that the open thumb clears the table.
@@ -336,6 +339,9 @@ class MiaGraspEnv(gym.Env, EzPickle):
       else differs between the two. New options, defaults unchanged: ``observation=
       "privileged"`` (a teacher's observation) and ``action="position"`` (motor position
       targets).
+    - v3: ``approach="v2_grip"`` by default (v2: ``"v2"``): every agent gains 12-33 points of
+      success with it (``docs/DESIGN.md``, "Approach v2"). ``MiaGrasp-v2`` stays registered
+      with ``approach="v2"``; nothing else differs between the two.
     """
 
     #: ``render_fps`` is the default control rate; each env's own ``metadata`` carries its
@@ -366,7 +372,7 @@ class MiaGraspEnv(gym.Env, EzPickle):
         sparse_reward: bool = False,
         randomization: DomainRandomization | None = None,
         trajectory: TrajectoryConfig | None = None,
-        approach: str | Approach = "v2",
+        approach: str | Approach = "v2_grip",
         arm: str | ArmImpedance | None = "rigid",
         emg: str | None = None,
         autonomy: str = "autonomous",

@@ -7,8 +7,8 @@ else.
 
 Two versions, selected by name (:data:`REWARDS`, the env's ``reward=``):
 
-- ``v2`` (``MiaGrasp-v2``, the default): contact is paid only while the thumb and another
-  digit touch (a palm or single-finger touch is how a push starts, so it earns nothing); the
+- ``v2`` (``MiaGrasp-v2`` and ``-v3``, the default): contact is paid only while the thumb and
+  another digit touch (a palm or single-finger touch is how a push starts, so it earns nothing); the
   object's speed, spin and tilt cost while no grasp holds it; a push or tip ends the episode
   at once with a penalty as large as the success bonus; the reach term is paid from the goal
   on (paid earlier, closing the fingers early shortens their distance to the object); and a
@@ -162,7 +162,7 @@ class RewardConfig:
         return -(self.reach * self.reach_clip + 6 * self.control + self.disturbance_clip)
 
 
-#: Reward versions by name: ``v2`` is the default of ``MiaGrasp-v2`` and of the env class,
+#: Reward versions by name: ``v2`` is the default of ``MiaGrasp-v2``, ``-v3`` and the env class,
 #: ``v1`` that of ``MiaGrasp-v1`` (the shipped policy's).
 REWARDS: dict[str, RewardConfig] = {
     "v1": RewardConfig(

@@ -261,8 +261,8 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--approach",
         default=None,
-        help="the simulated user's approach: v2 (default), v2_sweep, v2_dense, v2_grip (a "
-        "precision grip on low objects) or seed004",
+        help="the simulated user's approach: v2_grip (default: a precision grip on low "
+        "and thin short objects), v2, v2_sweep, v2_dense or seed004",
     )
     parser.add_argument(
         "--task",

@@ -2,7 +2,7 @@
 
 A config file maps env ids to hyperparameter blocks::
 
-    prosthesis_grasp/MiaGrasp-v2:
+    prosthesis_grasp/MiaGrasp-v3:
       n_envs: 2
       n_steps: 512
       ...
@@ -56,7 +56,7 @@ __all__ = [
 #: Folder of the shipped YAML configs.
 CONFIG_DIR = resource_dir("prosthesis_grasp.training", "configs")
 #: The grasp environment's registered id.
-DEFAULT_ENV_ID = "prosthesis_grasp/MiaGrasp-v2"
+DEFAULT_ENV_ID = "prosthesis_grasp/MiaGrasp-v3"
 #: Vectorised env kinds: ``dummy`` steps the envs in turn in this process, ``subproc`` runs one
 #: process per env.
 VEC_ENVS = ("dummy", "subproc")

@@ -1,7 +1,7 @@
 # PPO on fused point clouds for the Mia grasp env (rl-baselines3-zoo style: keyed by env id).
 # Sized for a run of at most 3 h on 2 CPU cores: `prosthesis-grasp train --config mia_grasp
 # --timesteps T --seed S`. The comments give the source or the measurement behind each choice.
-prosthesis_grasp/MiaGrasp-v2:
+prosthesis_grasp/MiaGrasp-v3:
   env_kwargs:
     split: seen
     # DexPoint (Qin et al., CoRL 2022) used 512 observed + 96 imagined points; half of that

@@ -2,7 +2,7 @@
 # et al. 2023), keyed by env id like mia_grasp.yaml: `prosthesis-grasp train --config
 # offline_act --dataset DEMOS --out RUN`, then `prosthesis-grasp eval --policy RUN`. The env
 # settings are the shipped config's, on which `record`'s scripted demonstrators run.
-prosthesis_grasp/MiaGrasp-v2:
+prosthesis_grasp/MiaGrasp-v3:
   algo: act
   dataset: null
   env_kwargs:

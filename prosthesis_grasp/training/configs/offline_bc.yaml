@@ -3,7 +3,7 @@
 # then `prosthesis-grasp train --config offline_bc --dataset DEMOS --out RUN` and
 # `prosthesis-grasp eval --policy RUN`. The env settings are the shipped config's, on which the
 # scripted baselines (the demonstrators) run, so `record`'s datasets fit it.
-prosthesis_grasp/MiaGrasp-v2:
+prosthesis_grasp/MiaGrasp-v3:
   algo: bc
   # Set by `train --dataset DIR` (written into the run's config.yaml as an absolute path).
   dataset: null

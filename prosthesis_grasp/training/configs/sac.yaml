@@ -2,7 +2,7 @@
 # on a recorded dataset (training/sac.py): `prosthesis-grasp train --config sac --timesteps T
 # [--dataset DEMOS]`. Keyed by env id like mia_grasp.yaml; the comments give the source or the
 # measurement behind each choice.
-prosthesis_grasp/MiaGrasp-v2:
+prosthesis_grasp/MiaGrasp-v3:
   algo: sac
   # Set by `train --dataset DIR` (written into the run's config.yaml as an absolute path).
   dataset: null

@@ -1,16 +1,15 @@
 # The privileged teacher, warm-started: behaviour cloning and one DAgger round of close_at_goal
 # (which closes the user's grip, pre-shaped on precision grips), then PPO fine-tuning, on the
-# simulator's state (observation: privileged,
-# nothing rendered), motor position targets (action: position), reward v2 (MiaGrasp-v2), the
-# user's precision grip on low and thin objects (approach: v2_grip; the grip is in the state).
+# simulator's state (observation: privileged, nothing rendered), motor position targets
+# (action: position), reward v2 and the user's precision grip on low and thin objects
+# (MiaGrasp-v3's approach v2_grip; the grip is in the state).
 # The first stage of the teacher-student pipeline: the point-cloud student is distilled from it.
 # `prosthesis-grasp train --config teacher_bc --timesteps T --seed S`.
-prosthesis_grasp/MiaGrasp-v2:
+prosthesis_grasp/MiaGrasp-v3:
   env_kwargs:
     split: seen
     observation: privileged
     action: position
-    approach: v2_grip
   # Two cores: one env process per core.
   n_envs: 2
   vec_env: subproc

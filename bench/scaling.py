@@ -12,8 +12,13 @@ them alike:
 - ``subproc xN``: SubprocVecEnv, one env per process;
 - ``ray NxK``: :class:`~prosthesis_grasp.training.cluster.RayVecEnv`, N actors of K envs each.
 
-Printed: env steps/s per layout; scaling efficiency = throughput / (envs' worth of single
-processes, capped at the cores) against the target >= 0.85 at 2 workers; per-step overhead =
+Each env is wrapped in :class:`StepTimer`, which times ``env.step`` where the env runs (the
+driver, a subprocess or a Ray actor), so that an env stepping slower in a worker than in the
+driver shows apart from the layout's hand-off and lockstep wait.
+
+Printed: env steps/s per layout; the env step timed inside the worker; scaling efficiency =
+throughput / (envs' worth of single processes, capped at the cores) against the target >= 0.85
+at 2 workers; per-step overhead =
 (wall per vec step / envs per worker) - t_env, as a fraction of t_env, Ray against SubprocVecEnv
 (target: Ray's <= SubprocVecEnv's + 10 % of an env step); the raw round trip of an empty Ray
 actor call and of one observation's payload; the bytes of one observation; the driver's CPU per
@@ -37,6 +42,7 @@ from typing import Any
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
@@ -52,6 +58,27 @@ PROJECTED_WORKERS = (1, 2, 8, 16, 32, 64)
 WARM_OBJECTS = ("can_01", "box_05", "mug_00", "bottle_01", "bowl_02", "cylinder_02")
 
 
+class StepTimer(gym.Wrapper):
+    """Times the wrapped env's ``step`` in the process that runs it."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.busy_s, self.steps = 0.0, 0
+
+    def step(self, action: Any) -> Any:
+        start = time.perf_counter()
+        out = self.env.step(action)
+        self.busy_s += time.perf_counter() - start
+        self.steps += 1
+        return out
+
+    def take_step_time(self) -> tuple[float, int]:
+        """Seconds spent in ``step`` and steps since the last call; both restart at 0."""
+        taken = (self.busy_s, self.steps)
+        self.busy_s, self.steps = 0.0, 0
+        return taken
+
+
 class Layout:
     """One vectorised env and how many envs each of its workers steps."""
 
@@ -61,6 +88,7 @@ class Layout:
         self.rng = np.random.default_rng(0)
         self.step_s: list[float] = []  # wall per vec step, one entry per round
         self.driver_cpu_s: list[float] = []  # driver CPU per vec step
+        self.inside_s: list[float] = []  # env.step timed where the env runs, per env step
         # The first reset on each (object, scale) compiles its scene and reads its grasp
         # candidates (0.1-0.4 s), which a long run pays once per object, scale and env; warm
         # every scale the env draws from, so that the rounds time the steady state (a lockstep
@@ -79,11 +107,14 @@ class Layout:
         actions = self.rng.uniform(-1.0, 1.0, (steps, *shape)).astype(np.float32)
         for a in actions[:5]:  # warm: first renders, caches
             self.venv.step(a)
+        self.venv.env_method("take_step_time")
         cpu, wall = time.process_time(), time.perf_counter()
         for a in actions:
             self.venv.step(a)
         self.step_s.append((time.perf_counter() - wall) / steps)
         self.driver_cpu_s.append((time.process_time() - cpu) / steps)
+        taken = self.venv.env_method("take_step_time")
+        self.inside_s.append(sum(b for b, _ in taken) / sum(n for _, n in taken))
 
     @property
     def vec_step_s(self) -> float:
@@ -130,7 +161,10 @@ def main() -> None:
     env_kwargs = {**config.env_kwargs, "objects": list(WARM_OBJECTS)}
 
     def factories(n: int) -> list[Callable[[], Any]]:
-        return list(env_factories(config.env_id, env_kwargs, n, None))
+        def timed(make: Callable[[], Any]) -> Callable[[], Any]:
+            return lambda: StepTimer(make())
+
+        return [timed(make) for make in env_factories(config.env_id, env_kwargs, n, None)]
 
     import ray as ray_module
 
@@ -181,6 +215,7 @@ def main() -> None:
                 layout.name,
                 layout.n_envs,
                 f"{layout.vec_step_s * 1e3:.2f}",
+                f"{float(np.median(layout.inside_s)) * 1e3:.2f}",
                 f"{layout.env_steps_per_s:.0f}",
                 f"{layout.env_steps_per_s / ideal:.2f}",
                 "" if layout.name in ("single", f"dummy x{k}") else f"{overhead:+.1%}",
@@ -195,6 +230,7 @@ def main() -> None:
                     "layout",
                     "envs",
                     "ms / vec step",
+                    "ms / env step inside the worker",
                     "env steps/s",
                     "efficiency",
                     "overhead / env step",

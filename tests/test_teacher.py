@@ -151,6 +151,7 @@ def test_demonstrations_are_normalised_with_the_statistics_of_the_fits_time() ->
 def test_dagger_labels_on_position_actions_move_from_where_the_policy_left_the_motors() -> None:
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
+    from prosthesis_grasp.envs.privileged import MOTOR_TARGETS
     from prosthesis_grasp.training.warmstart import _demonstrations
 
     kwargs = _config().env_kwargs
@@ -169,11 +170,11 @@ def test_dagger_labels_on_position_actions_move_from_where_the_policy_left_the_m
         agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
         visited = _demonstrations(venv, agents, 120, 0.99, actor=MidRange())
         # A label is one control period of the baseline's motion from the targets the policy
-        # set (the privileged state's normalised targets, 22-24), never a jump to where the
+        # set (the privileged state's normalised targets), never a jump to where the
         # baseline alone would have its motors (open while it holds, far from mid-range).
         agent = agents[0]
         step = 2.0 * agent.speed * agent.dt / (agent.high - agent.low)
-        gap = np.abs(visited["actions"] - visited["obs"]["privileged"][:, 22:25])
+        gap = np.abs(visited["actions"] - visited["obs"]["privileged"][:, MOTOR_TARGETS])
         assert np.all(gap <= step + 1e-4), gap.max(axis=0)
         assert np.any(gap > 0.5 * step)  # and the baseline does move them
     finally:

@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 from prosthesis_grasp.envs.observation import ObservationFrame
 from prosthesis_grasp.hands import MotorModel
 
-__all__ = ["PRIVILEGED_KEY", "PRIVILEGED_SIZE", "PrivilegedState"]
+__all__ = ["MOTOR_TARGETS", "PRIVILEGED_KEY", "PRIVILEGED_SIZE", "PrivilegedState"]
 
 #: The observation key.
 PRIVILEGED_KEY = "privileged"
@@ -49,6 +49,8 @@ PRIVILEGED_KEY = "privileged"
 _GROUPS = ("thumb", "index", "mrl")
 #: Length of the vector (the list in the module docstring).
 PRIVILEGED_SIZE = 3 + 6 + 3 + 3 + 3 + len(_GROUPS) + 1 + 3 + 3 + 1
+#: Where the motors' normalised position targets sit in the vector (22-24 in that list).
+MOTOR_TARGETS = slice(3 + 6 + 3 + 3 + 3 + len(_GROUPS) + 1, 3 + 6 + 3 + 3 + 3 + len(_GROUPS) + 4)
 #: The unit box's eight corners (signs of the half extents).
 _CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
 

@@ -16,9 +16,9 @@ from prosthesis_grasp.errors import ConfigError
 from prosthesis_grasp.policies.loading import load_policy
 from prosthesis_grasp.training.config import DEFAULT_ENV_ID, load_config
 from prosthesis_grasp.training.evaluation import evaluate
+from prosthesis_grasp.training.labellers import BaselineLabeller
 from prosthesis_grasp.training.train import train
 from prosthesis_grasp.training.vec import make_single_env, make_vec_env
-from prosthesis_grasp.training.warmstart import _make_baselines, _tell_grips
 
 #: The shipped teacher config cut to a run of seconds: one env in this process, one object, one
 #: 64-step update, a small network.
@@ -70,12 +70,13 @@ def test_the_warm_start_tells_each_demonstrator_its_envs_grip() -> None:
     kwargs = {"objects": ["can_00"], "observation": "privileged", "approach": "v2_grip"}
     venv = make_vec_env(DEFAULT_ENV_ID, kwargs, 2, variants=[{}, {"objects": ["cylinder_10"]}])
     try:
-        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        labeller = BaselineLabeller(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        agents = labeller.agents
         venv.seed(0)
-        venv.reset()
+        raw = venv.reset()
         # Before they are told, both read the probe's grip: neither pre-shapes to a pinch.
         assert [agent.selected_grip() is None for agent in agents] == [True, True]
-        _tell_grips(venv, agents)
+        labeller.label(venv, raw, policy_drives=False)
         assert [agent.user_grip.name for agent in agents] == ["power", "precision"]
         assert agents[0].selected_grip() is None
         assert agents[1].selected_grip() is not None
@@ -94,8 +95,8 @@ def test_the_imitations_own_optimizer_fits_the_actions_and_leaves_the_critic() -
     venv = VecNormalize(DummyVecEnv([lambda: make_single_env(DEFAULT_ENV_ID, kwargs)]))
     try:
         venv.seed(0)
-        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
-        demos = _fit_set(venv, _demonstrations(venv, agents, 200, 0.99))
+        labeller = BaselineLabeller(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        demos = _fit_set(venv, _demonstrations(venv, labeller, 200, 0.99))
         results = {}
         for lr in (1e-3, None):
             model = build_model(config, venv, seed=0, tensorboard_log=None)
@@ -129,10 +130,10 @@ def test_demonstrations_are_normalised_with_the_statistics_of_the_fits_time() ->
     )
     try:
         venv.seed(0)
-        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
-        demos = _demonstrations(venv, agents, 100, 0.99)
+        labeller = BaselineLabeller(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        demos = _demonstrations(venv, labeller, 100, 0.99)
         early = _fit_set(venv, demos)["obs"]["privileged"]
-        _demonstrations(venv, agents, 100, 0.99)  # the statistics move on
+        _demonstrations(venv, labeller, 100, 0.99)  # the statistics move on
         late = _fit_set(venv, demos)["obs"]["privileged"]
         # Kept raw: the first state is the first reset's observation, whatever the statistics.
         probe = make_single_env(DEFAULT_ENV_ID, kwargs)
@@ -167,12 +168,12 @@ def test_dagger_labels_on_position_actions_move_from_where_the_policy_left_the_m
 
     try:
         venv.seed(0)
-        agents = _make_baselines(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
-        visited = _demonstrations(venv, agents, 120, 0.99, actor=MidRange())
+        labeller = BaselineLabeller(venv, "close_at_goal", DEFAULT_ENV_ID, kwargs)
+        visited = _demonstrations(venv, labeller, 120, 0.99, actor=MidRange())
         # A label is one control period of the baseline's motion from the targets the policy
         # set (the privileged state's normalised targets), never a jump to where the
         # baseline alone would have its motors (open while it holds, far from mid-range).
-        agent = agents[0]
+        agent = labeller.agents[0]
         step = 2.0 * agent.speed * agent.dt / (agent.high - agent.low)
         gap = np.abs(visited["actions"] - visited["obs"]["privileged"][:, MOTOR_TARGETS])
         assert np.all(gap <= step + 1e-4), gap.max(axis=0)

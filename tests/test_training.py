@@ -225,13 +225,14 @@ def test_dagger_rounds_label_the_policy_states_with_the_baseline() -> None:
     from stable_baselines3.common.vec_env import VecNormalize
 
     from prosthesis_grasp.training import warmstart
+    from prosthesis_grasp.training.labellers import BaselineLabeller
 
     kwargs = {"n_points": 64, "n_imagined": 16}
     config = load_config("mia_grasp", overrides={"n_envs": 1, "env_kwargs": kwargs})
     # Observations left raw here, so that the visited states can be read.
     venv = VecNormalize(make_vec_env(config.env_id, kwargs, 1, "dummy"), norm_obs=False)
     venv.seed(0)
-    agents = warmstart._make_baselines(venv, "close_at_goal", config.env_id, kwargs)
+    labeller = BaselineLabeller(venv, "close_at_goal", config.env_id, kwargs)
 
     class KeepOpen:
         """An actor that never closes: DAgger's states come from it, its labels must not."""
@@ -239,7 +240,7 @@ def test_dagger_rounds_label_the_policy_states_with_the_baseline() -> None:
         def predict(self, obs: dict, deterministic: bool = True) -> tuple[np.ndarray, None]:
             return -np.ones((1, 3), np.float32), None
 
-    visited = warmstart._demonstrations(venv, agents, 300, 0.99, actor=KeepOpen())
+    visited = warmstart._demonstrations(venv, labeller, 300, 0.99, actor=KeepOpen())
     # The open hand never grasps, but the baseline's labels close it at the goal (its thumb
     # motor at +1, the signed index at -1).
     assert visited["episodes"] >= 1 and visited["successes"] == 0
@@ -251,17 +252,15 @@ def test_dagger_rounds_label_the_policy_states_with_the_baseline() -> None:
 
     model = build_model(config, venv, seed=0, tensorboard_log=None)
     figures = warmstart.warm_start(
-        model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, kwargs,
-        value_epochs=1, dagger_rounds=2, dagger_steps=40,
-    )  # fmt: skip
+        model, venv, labeller, 60, 1, 32, 0.99, value_epochs=1, dagger_rounds=2, dagger_steps=40
+    )
     assert figures["steps"] == 60 + 2 * 40
     assert [r["steps"] for r in figures["dagger_rounds"]] == [40, 40]
     assert np.isfinite(figures["action_mse"]) and np.isfinite(figures["value_mse"])
     with pytest.raises(ConfigError, match=r"got 1 rounds of 0 steps"):
         warmstart.warm_start(
-            model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, kwargs,
-            dagger_rounds=1, dagger_steps=0,
-        )  # fmt: skip
+            model, venv, labeller, 60, 1, 32, 0.99, dagger_rounds=1, dagger_steps=0
+        )
     venv.close()
 
 
@@ -270,6 +269,7 @@ def test_warm_start_builds_its_baselines_like_the_training_envs() -> None:
     # be built on such an env (a default one's baselines send 3).
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from prosthesis_grasp.training.labellers import BaselineLabeller
     from prosthesis_grasp.training.warmstart import warm_start
 
     kwargs = {"n_points": 64, "n_imagined": 16, "wrist_correction": True}
@@ -279,10 +279,12 @@ def test_warm_start_builds_its_baselines_like_the_training_envs() -> None:
         norm_obs_keys=list(config.norm_obs_keys),
     )
     model = build_model(config, venv, seed=0, tensorboard_log=None)
-    figures = warm_start(model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, kwargs)
+    labeller = BaselineLabeller(venv, "close_at_goal", config.env_id, kwargs)
+    figures = warm_start(model, venv, labeller, 60, 1, 32, 0.99)
     assert figures["steps"] == 60 and np.isfinite(figures["action_mse"])
+    assert figures["labeller"] == "close_at_goal"
     with pytest.raises(ConfigError, match=r"probe env's actions have shape \(3,\), the training"):
-        warm_start(model, venv, "close_at_goal", 60, 1, 32, 0.99, config.env_id, {})
+        BaselineLabeller(venv, "close_at_goal", config.env_id, {})
     venv.close()
 
 

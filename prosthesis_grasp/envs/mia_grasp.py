@@ -482,6 +482,10 @@ class MiaGraspEnv(gym.Env, EzPickle):
             self.motors, self.reward_config, self.success_config, sparse_reward, self.control_dt
         )
         self._camera = SceneCamera()
+        self._render_size = render_size
+        # The teacher's observation of this env's state (privileged_observation()), built on
+        # first use.
+        self._privileged_builder: ObservationBuilder | None = None
         #: ``camera`` (the fused cloud) or ``privileged`` (the simulator's state, nothing
         #: rendered: :mod:`~prosthesis_grasp.envs.privileged`).
         self.observation_kind = observation
@@ -1133,23 +1137,52 @@ class MiaGraspEnv(gym.Env, EzPickle):
         return info
 
     # ------------------------------------------------------------------------------ observation
-    def _observation(self, contacts: Contacts) -> dict[str, NDArray]:
+    def _frame(self, contacts: Contacts) -> ObservationFrame:
         assert self._scene is not None and self.data is not None and self._pipeline is not None
-        obs = self.observations.observe(
-            ObservationFrame(
-                self._scene,
-                self.data,
-                self._pipeline,
-                contacts,
-                self._time,
-                self.judge.t_goal,
-                self.gate.state,
-                self.np_random,
-                self._grip.name == "precision",
-            )
+        return ObservationFrame(
+            self._scene,
+            self.data,
+            self._pipeline,
+            contacts,
+            self._time,
+            self.judge.t_goal,
+            self.gate.state,
+            self.np_random,
+            self._grip.name == "precision",
         )
+
+    def _observation(self, contacts: Contacts) -> dict[str, NDArray]:
+        obs = self.observations.observe(self._frame(contacts))
         self._last_obs = obs
         return obs
+
+    def privileged_observation(self) -> dict[str, NDArray]:
+        """The privileged teacher's observation of the current state (``privileged``,
+        ``proprio``, ``task``: what ``observation="privileged"`` gives), without observation
+        noise and whatever this env's own observation is.
+
+        A teacher that labels the states a point-cloud student visits (distillation,
+        :mod:`prosthesis_grasp.training.labellers`) reads the true state here; the student's
+        observation and its noise draws are untouched.
+
+        Raises:
+            ConfigError: before reset().
+        """
+        if not self._episode_ready or self.data is None:
+            raise ConfigError("privileged_observation() before reset(): call reset() first")
+        if self._privileged_builder is None:
+            self._privileged_builder = ObservationBuilder(
+                self.motors,
+                self.observations.contract.n_observed,
+                self.observations.contract.n_imagined,
+                0.0,
+                None,
+                self._render_size,
+                (PrivilegedState(self.motors),),
+                cloud=False,
+                contract=self.observations.contract,
+            )
+        return self._privileged_builder.observe(self._frame(self.contacts.read(self.data)))
 
     # ------------------------------------------------------------------------------ rendering
     def render_rgb(self) -> NDArray[np.uint8]:

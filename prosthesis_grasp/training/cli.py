@@ -320,7 +320,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--config",
         default="mia_grasp",
         help=(
-            "YAML config path or shipped name (mia_grasp, teacher, teacher_bc, sac; "
+            "YAML config path or shipped name (mia_grasp, teacher, teacher_bc, student, "
+            "student_ppo, sac; "
             "offline_bc, offline_act)"
         ),
     )

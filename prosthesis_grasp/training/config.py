@@ -230,6 +230,9 @@ class TrainConfig:
         extractor: the features extractor: ``pointnet`` (the fused cloud's PointNet beside an
             MLP on proprio and task) or ``mlp`` (every observation key flattened into one
             vector: the privileged teacher's, whose observation has no cloud).
+        share_extractor: actor and critic share one features extractor (SB3's default);
+            ``False``: each has its own, so the value loss cannot rewrite the features the
+            actor imitated (:mod:`~prosthesis_grasp.training.finetune`).
         point_hidden: widths of PointNet's per-point MLP.
         state_hidden: widths of the proprio + task MLP.
         checkpoint_freq: save a checkpoint every this many env steps (summed over envs).
@@ -238,16 +241,30 @@ class TrainConfig:
         torch_threads: torch intra-op threads per process.
         warm_start_baseline: a scripted baseline (``rule_based``, ``close_at_goal``) whose
             actions the policy imitates before PPO starts (behaviour cloning); ``None``: none.
-        warm_start_steps: env steps (summed over envs) of the baseline's demonstrations.
+        warm_start_teacher: a trained privileged teacher (its run directory or model file,
+            relative to the working directory) whose deterministic actions on the true state
+            the policy imitates before PPO starts (distillation by DAgger with the teacher as
+            labeller, :mod:`~prosthesis_grasp.training.labellers`); ``None``: none. At most one
+            of it and ``warm_start_baseline``.
+        warm_start_steps: env steps (summed over envs) of the labeller's demonstrations.
         warm_start_epochs: passes of the imitation fit over the demonstrations.
         warm_start_dagger_rounds: DAgger rounds after the first fit: the policy drives the
-            envs, the baseline labels the states it visits, the policy is refitted on all
+            envs, the labeller labels the states it visits, the policy is refitted on all
             labels (0: behaviour cloning only).
         warm_start_dagger_steps: env steps (summed over envs) of each DAgger round.
         warm_start_lr: step size of an Adam optimizer of the imitation's own, fitting the
             actor's parameters to the action labels alone (the value head is fitted after it);
             ``None``: PPO's optimizer at ``learning_rate`` on the actions and the values jointly
             (the shipped policy's run).
+        init_from: a checkpoint ``.zip`` or run directory (relative to the working directory)
+            whose policy weights and ``VecNormalize`` statistics the run starts from: the next
+            stage of a pipeline, in a run directory of its own (a shared extractor's weights go
+            to both extractors of ``share_extractor: false``); ``None``: a new policy. Not
+            with a warm start.
+        critic_warmup_steps: PPO's updates until this many env steps (summed over envs)
+            train the critic alone, the actor's parameters held (0: none).
+        freeze_normalization: the ``VecNormalize`` statistics stop moving once PPO starts
+            (after the warm start or ``init_from``): the actor keeps the inputs it was fitted on.
         algo: the learner: ``ppo`` (online, the fields above), ``sac`` (online, with the
             hyperparameters of ``sac`` and ``bc``; of the fields above it uses the env's,
             ``n_envs``, ``vec_env``, the normalisation's, ``learning_rate``, ``batch_size``,
@@ -300,6 +317,7 @@ class TrainConfig:
     net_arch_pi: tuple[int, ...] = (256, 128)
     net_arch_vf: tuple[int, ...] = (256, 128)
     extractor: str = "pointnet"
+    share_extractor: bool = True
     point_hidden: tuple[int, ...] = (64, 256)
     state_hidden: tuple[int, ...] = (64, 64)
     checkpoint_freq: int = 50_000
@@ -307,11 +325,15 @@ class TrainConfig:
     eval_seeds: int = 1
     torch_threads: int = 1
     warm_start_baseline: str | None = None
+    warm_start_teacher: str | None = None
     warm_start_steps: int = 0
     warm_start_epochs: int = 10
     warm_start_dagger_rounds: int = 0
     warm_start_dagger_steps: int = 0
     warm_start_lr: float | None = None
+    init_from: str | None = None
+    critic_warmup_steps: int = 0
+    freeze_normalization: bool = False
     algo: str = "ppo"
     dataset: str | None = None
     offline: Mapping[str, Any] = field(default_factory=dict)
@@ -380,6 +402,49 @@ class TrainConfig:
                 f"warm_start_dagger_steps must be at least n_envs = {self.n_envs} with DAgger "
                 f"rounds; got {self.warm_start_dagger_steps}"
             )
+        if self.warm_start_baseline is not None and self.warm_start_teacher is not None:
+            raise ConfigError(
+                f"the warm start has one labeller: warm_start_baseline "
+                f"({self.warm_start_baseline!r}) or warm_start_teacher "
+                f"({self.warm_start_teacher!r}); set the other to null"
+            )
+        _positive_int("critic_warmup_steps", self.critic_warmup_steps, allow_zero=True)
+        if self.init_from is not None and (
+            self.warm_start_baseline is not None or self.warm_start_teacher is not None
+        ):
+            raise ConfigError(
+                f"init_from ({self.init_from!r}) starts from a trained policy, a warm start "
+                f"fits a new one ({self.warm_start_baseline or self.warm_start_teacher!r}): set "
+                "one of them to null"
+            )
+        ppo_only = {
+            "init_from": self.init_from is not None,
+            "critic_warmup_steps": self.critic_warmup_steps > 0,
+            "freeze_normalization": self.freeze_normalization,
+            "share_extractor": not self.share_extractor,
+        }
+        for name, set_ in ppo_only.items():
+            if set_ and self.algo != "ppo":
+                raise ConfigError(
+                    f"{name} ({getattr(self, name)!r}) is PPO's; algo {self.algo} does not use "
+                    "it: leave it at its default"
+                )
+        if self.freeze_normalization and not self.normalize:
+            raise ConfigError(
+                "freeze_normalization holds VecNormalize's statistics; this config has "
+                "normalize: false"
+            )
+        if self.warm_start_teacher is not None:
+            if self.algo != "ppo":
+                raise ConfigError(
+                    f"warm_start_teacher ({self.warm_start_teacher!r}) is PPO's warm start; "
+                    f"algo {self.algo} has none: set warm_start_teacher: null"
+                )
+            if self.warm_start_steps < self.n_envs:
+                raise ConfigError(
+                    f"warm_start_steps must be at least n_envs = {self.n_envs} with a "
+                    f"warm-start teacher; got {self.warm_start_steps}"
+                )
         if self.warm_start_baseline is not None:
             if self.algo != "ppo":
                 raise ConfigError(

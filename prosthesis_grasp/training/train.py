@@ -108,6 +108,7 @@ def build_model(config: TrainConfig, venv: Any, seed: int, tensorboard_log: Path
     policy_kwargs: dict[str, Any] = {
         "net_arch": {"pi": list(config.net_arch_pi), "vf": list(config.net_arch_vf)},
         "log_std_init": config.log_std_init,
+        "share_features_extractor": config.share_extractor,
     }
     if config.extractor == "pointnet":
         policy_kwargs["features_extractor_class"] = PointNetExtractor
@@ -229,27 +230,48 @@ def write_contract(run_dir: Path, config: TrainConfig) -> Path | None:
 
 
 def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
-    """Imitate the config's baseline (see :mod:`~prosthesis_grasp.training.warmstart`); write
-    ``warm_start.json`` and the imitation as checkpoint 0, against which PPO's fine-tuning is
-    judged."""
+    """Imitate the config's labeller, a scripted baseline or a privileged teacher (see
+    :mod:`~prosthesis_grasp.training.warmstart`); write ``warm_start.json`` and the imitation
+    as checkpoint 0, against which PPO's fine-tuning is judged."""
+    from prosthesis_grasp.training.labellers import BaselineLabeller, Labeller, TeacherLabeller
     from prosthesis_grasp.training.warmstart import warm_start
 
-    assert config.warm_start_baseline is not None
+    labeller: Labeller
+    if config.warm_start_teacher is not None:
+        labeller = TeacherLabeller(config.warm_start_teacher, venv, config.env_kwargs)
+    else:
+        assert config.warm_start_baseline is not None
+        labeller = BaselineLabeller(
+            venv, config.warm_start_baseline, config.env_id, config.env_kwargs
+        )
     figures = warm_start(
         model,
         venv,
-        config.warm_start_baseline,
+        labeller,
         config.warm_start_steps,
         config.warm_start_epochs,
         config.batch_size,
         config.gamma,
-        config.env_id,
-        config.env_kwargs,
         dagger_rounds=config.warm_start_dagger_rounds,
         dagger_steps=config.warm_start_dagger_steps,
         lr=config.warm_start_lr,
     )
-    _write_json(run_dir / "warm_start.json", {"baseline": config.warm_start_baseline, **figures})
+    source = {"baseline": config.warm_start_baseline, "teacher": config.warm_start_teacher}
+    _write_json(run_dir / "warm_start.json", {**source, **figures})
+    (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
+    model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
+    if config.normalize:
+        venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
+
+
+def _initialise(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
+    """Start from ``config.init_from``'s policy and statistics
+    (:func:`~prosthesis_grasp.training.finetune.initialise_from`); write ``init_from.json`` and
+    the start as checkpoint 0, against which the run is judged."""
+    from prosthesis_grasp.training.finetune import initialise_from
+
+    assert config.init_from is not None
+    _write_json(run_dir / "init_from.json", initialise_from(model, venv, config.init_from))
     (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
     model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
     if config.normalize:
@@ -446,8 +468,13 @@ def _train_run(
                 )
             else:
                 model = build_model(config, venv, seed, run_dir / "tb")
-                if config.warm_start_baseline is not None:
+                if config.warm_start_baseline is not None or config.warm_start_teacher:
                     _warm_start(model, venv, config, run_dir)
+                elif config.init_from is not None:
+                    _initialise(model, venv, config, run_dir)
+            if config.freeze_normalization:
+                # The statistics the actor was fitted on (or resumed with) stay as they are.
+                venv.training = False
             remaining = timesteps - int(model.num_timesteps)
             if remaining < 1:
                 raise ConfigError(
@@ -460,11 +487,17 @@ def _train_run(
                 "name_prefix": "rl_model",
                 "save_vecnormalize": config.normalize,
             }
-            callback = (
+            callback: Any = (
                 CheckpointCallback(**checkpoints)
                 if sac is None
                 else sac.checkpoint_callback(config, checkpoints)
             )
+            if config.critic_warmup_steps > 0:
+                from stable_baselines3.common.callbacks import CallbackList
+
+                from prosthesis_grasp.training.finetune import CriticWarmup
+
+                callback = CallbackList([callback, CriticWarmup(config.critic_warmup_steps)])
             # Provenance is written once the run can start: a resume that fails to start
             # leaves the run directory as it was.
             _write_json(run_dir / ("args.json" if checkpoint is None else "args_resume.json"), args)

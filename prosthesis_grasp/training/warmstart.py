@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -33,45 +33,25 @@ from numpy.typing import NDArray
 from tqdm import tqdm
 
 from prosthesis_grasp.errors import ConfigError
+from prosthesis_grasp.training.finetune import CRITIC_PREFIXES
+from prosthesis_grasp.training.labellers import Labeller
 
-__all__ = ["warm_start"]
+__all__ = ["dataset_action_mse", "warm_start"]
 
 logger = logging.getLogger(__name__)
 
 
-def _make_baselines(
-    venv: Any, baseline: str, env_id: str, env_kwargs: Mapping[str, Any]
-) -> list[Any]:
-    from prosthesis_grasp.policies.baselines import make_baseline
-    from prosthesis_grasp.training.vec import make_single_env
-
-    n_envs = venv.num_envs
-    # Baselines read the hand spec, control rate and action shape from an env: a probe built
-    # like the training envs (with the wrist action, another control rate, ...); one baseline
-    # per training env keeps each one's per-episode state apart.
-    probe = make_single_env(env_id, env_kwargs)
-    if probe.action_space.shape != venv.action_space.shape:
-        probe.close()
-        raise ConfigError(
-            f"warm start: the probe env's actions have shape {probe.action_space.shape}, the "
-            f"training envs' {venv.action_space.shape}; env {env_id!r} with {dict(env_kwargs)}"
-        )
-    agents = [make_baseline(baseline, probe) for _ in range(n_envs)]
-    probe.close()
-    return agents
-
-
 def _demonstrations(
     venv: Any,
-    agents: list[Any],
+    labeller: Labeller,
     steps: int,
     gamma: float,
     actor: Any = None,
     description: str = "warm start: demonstrations",
 ) -> dict[str, Any]:
-    """``steps`` env steps (summed over envs) labelled with the baselines' actions.
+    """``steps`` env steps (summed over envs) labelled with ``labeller``'s actions.
 
-    The envs are driven by the baselines themselves, or by ``actor`` (the policy being fitted:
+    The envs are driven by the labeller itself, or by ``actor`` (the policy being fitted:
     deterministic actions on the normalised observations) for DAgger's rounds. A progress bar
     labelled ``description`` counts the steps on a terminal.
 
@@ -87,12 +67,7 @@ def _demonstrations(
     successes = 0
     rounds = max(1, steps // n_envs)
     for _ in tqdm(range(rounds), desc=description, unit="step", unit_scale=n_envs, disable=None):
-        _tell_grips(venv, agents)
-        if actor is not None:
-            _tell_targets(venv, agents)
-        act = np.stack(
-            [agents[i].predict({k: v[i] for k, v in raw.items()})[0] for i in range(n_envs)]
-        )
+        act = labeller.label(venv, raw, policy_drives=actor is not None)
         for key, value in raw.items():
             observations[key].append(np.asarray(value, dtype=np.float32).copy())
         actions.append(act.astype(np.float32))
@@ -117,18 +92,6 @@ def _demonstrations(
     }
 
 
-def _tell_targets(venv: Any, agents: list[Any]) -> None:
-    """Give each baseline on position actions its env's motor targets: a baseline sends the
-    targets it commanded last plus one period of its velocities, and in DAgger's rounds the
-    policy, not the baseline, moved them (unsynchronised, a baseline's labels ramp from where
-    it alone would be, not from where the policy left the motors)."""
-    if not getattr(agents[0], "position_actions", False):
-        return
-    targets = venv.get_attr("motor_targets")
-    for agent, target in zip(agents, targets, strict=True):
-        agent.commanded = np.asarray(target, dtype=float).copy()
-
-
 def _fit_set(venv: Any, demos: dict[str, Any]) -> dict[str, Any]:
     """The demonstrations as the policy meets them now: observations normalised with the
     envs' current statistics, and the discounted returns of the rewards normalised so, per env
@@ -148,17 +111,6 @@ def _fit_set(venv: Any, demos: dict[str, Any]) -> dict[str, Any]:
         "actions": demos["actions"],
         "returns": np.concatenate(returns).astype(np.float32),
     }
-
-
-def _tell_grips(venv: Any, agents: list[Any]) -> None:
-    """Give each baseline the grip its env's user selected this episode: the baselines were
-    built on a probe env, not on the (possibly remote) envs they label, and a precision grip
-    changes what they do (``approach="v2_grip"``)."""
-    if not hasattr(agents[0], "user_grip"):
-        return
-    grips = venv.get_attr("grip")
-    for agent, grip in zip(agents, grips, strict=True):
-        agent.user_grip = grip
 
 
 def _aggregate(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
@@ -197,11 +149,10 @@ def _minibatches(
 def _actor_parameters(policy: Any) -> list[th.nn.Parameter]:
     """The parameters that shape the policy's mean action: every one but the critic's (its
     value head, a critic-only MLP branch or extractor) and the action's log std."""
-    critic = ("value_net.", "mlp_extractor.value_net.", "vf_features_extractor.")
     return [
         p
         for name, p in policy.named_parameters()
-        if not name.startswith(critic) and name != "log_std"
+        if not name.startswith(CRITIC_PREFIXES) and name != "log_std"
     ]
 
 
@@ -249,19 +200,21 @@ def _fit_policy(
 def _fit_value(
     model: Any, demos: dict[str, Any], epochs: int, batch_size: int, rng: np.random.Generator
 ) -> float:
-    """Fit the value head alone to the returns; return the last minibatch's loss."""
+    """Fit the critic alone (its head, and its own extractor if it has one) to the returns;
+    return the last minibatch's loss."""
     policy = model.policy
     policy.set_training_mode(True)
-    value_params = [p for name, p in policy.named_parameters() if "value" in name]
+    value_params = [p for name, p in policy.named_parameters() if name.startswith(CRITIC_PREFIXES)]
     value_optimizer = th.optim.Adam(value_params, lr=1e-3)
     value_loss = float("nan")
     for obs, idx in _minibatches(demos, epochs, batch_size, rng, "warm start: value fit"):
-        with th.no_grad():
-            features = policy.extract_features(obs)
-            if isinstance(features, tuple):  # separate actor and critic extractors
-                features = features[1]
-        latent = policy.mlp_extractor.forward_critic(features)
-        values = policy.value_net(latent).flatten()
+        if policy.share_features_extractor:
+            # The actor's features too: held, the fit moves the critic's head alone.
+            with th.no_grad():
+                features = policy.extract_features(obs)
+            values = policy.value_net(policy.mlp_extractor.forward_critic(features)).flatten()
+        else:  # the critic's own extractor is fitted with its head
+            values = policy.predict_values(obs).flatten()
         loss_v = th.mean((values - th.as_tensor(demos["returns"][idx])) ** 2)
         value_optimizer.zero_grad()
         loss_v.backward()
@@ -270,32 +223,49 @@ def _fit_value(
     return value_loss
 
 
+def dataset_action_mse(model: Any, demos: dict[str, Any], batch_size: int = 1024) -> float:
+    """Mean squared error of the policy's mean action against the labels over the whole of a
+    fit set (:func:`_fit_set`), in evaluation mode: how closely the imitation matches its
+    labeller on the states it was fitted to."""
+    policy = model.policy
+    policy.set_training_mode(False)
+    n = len(demos["actions"])
+    total = 0.0
+    with th.no_grad():
+        for start in range(0, n, batch_size):
+            obs = {k: th.as_tensor(v[start : start + batch_size]) for k, v in demos["obs"].items()}
+            mean = policy.get_distribution(obs).distribution.mean
+            target = th.as_tensor(demos["actions"][start : start + batch_size])
+            total += float(th.sum((mean - target) ** 2))
+    return total / (n * demos["actions"].shape[1])
+
+
 def warm_start(
     model: Any,
     venv: Any,
-    baseline: str,
+    labeller: Labeller,
     steps: int,
     epochs: int,
     batch_size: int,
     gamma: float,
-    env_id: str,
-    env_kwargs: Mapping[str, Any],
     value_epochs: int = 20,
     dagger_rounds: int = 0,
     dagger_steps: int = 0,
     lr: float | None = None,
 ) -> dict[str, Any]:
-    """Collect ``steps`` demonstration steps from ``baseline``, fit ``model.policy`` to them,
-    then run ``dagger_rounds`` DAgger rounds of ``dagger_steps`` steps each.
+    """Collect ``steps`` demonstration steps from ``labeller`` (a scripted baseline or a
+    privileged teacher, :mod:`~prosthesis_grasp.training.labellers`), fit ``model.policy`` to
+    them, then run ``dagger_rounds`` DAgger rounds of ``dagger_steps`` steps each.
 
     ``lr`` is the imitation's own Adam step size (``None``: PPO's optimizer, jointly with the
     values; see :func:`_fit_policy`).
 
-    ``env_id`` and ``env_kwargs`` are the training envs' (the baselines are built on one).
-
     Returns:
-        Figures for the run directory: labelled steps and episodes, the final action and value
-        losses, and per DAgger round the policy's own episodes and successes.
+        Figures for the run directory: labelled steps and episodes, the labeller's own
+        episodes and successes, the last minibatch's action and value losses, the action MSE
+        over every label (``dataset_action_mse``) beside the labels' variance
+        (``label_variance``, per action dimension and averaged: the MSE of predicting their
+        mean), and per DAgger round the policy's own episodes and successes.
 
     Raises:
         ConfigError: DAgger rounds without steps, or a negative count.
@@ -305,11 +275,11 @@ def warm_start(
             f"DAgger needs a non-negative number of rounds and, with rounds, a positive number "
             f"of steps; got {dagger_rounds} rounds of {dagger_steps} steps"
         )
-    agents = _make_baselines(venv, baseline, env_id, env_kwargs)
-    demos = _demonstrations(venv, agents, steps, gamma)
+    demos = _demonstrations(venv, labeller, steps, gamma)
+    demonstrated = {"episodes": demos["episodes"], "successes": demos["successes"]}
     logger.info(
         "warm start: %s demonstrated %d steps, %d episodes, %d successes",
-        baseline,
+        labeller.name,
         len(demos["actions"]),
         demos["episodes"],
         demos["successes"],
@@ -321,7 +291,7 @@ def warm_start(
     for k in range(dagger_rounds):
         visited = _demonstrations(
             venv,
-            agents,
+            labeller,
             dagger_steps,
             gamma,
             actor=model.policy,
@@ -351,12 +321,21 @@ def warm_start(
     # Then the value head alone: PPO's first advantages come from it, and a poor fit makes
     # them noise that walks the imitated policy away (measured: with the value fitted jointly
     # only, deterministic success falls from the baseline's level to 17 % within 40k steps).
+    final = _fit_set(venv, demos)
     if value_epochs > 0:
-        value_loss = _fit_value(model, _fit_set(venv, demos), value_epochs, batch_size, rng)
+        value_loss = _fit_value(model, final, value_epochs, batch_size, rng)
+    dataset_mse = dataset_action_mse(model, final)
+    logger.info(
+        "warm start: action MSE over all %d labels %.4f", len(final["actions"]), dataset_mse
+    )
     return {
+        "labeller": labeller.name,
         "steps": float(len(demos["actions"])),
         "episodes": float(demos["episodes"]),
+        "demonstrations": demonstrated,
         "action_mse": action_loss,
         "value_mse": value_loss,
+        "dataset_action_mse": dataset_mse,
+        "label_variance": float(np.var(final["actions"], axis=0).mean()),
         "dagger_rounds": rounds,
     }

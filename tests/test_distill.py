@@ -137,7 +137,7 @@ def test_a_config_names_one_labeller() -> None:
         ConfigError,
         match=re.escape(
             "the warm start has one labeller: warm_start_baseline ('close_at_goal') or "
-            "warm_start_teacher ('runs/teacher'); set the other to null"
+            "warm_start_teacher ('runs/teacher_bc'); set the other to null"
         ),
     ):
         load_config("student", overrides={"warm_start_baseline": "close_at_goal"})
@@ -174,3 +174,20 @@ def test_a_small_distillation_matches_the_teacher_on_its_labels_and_repeats(
         strict=True,
     ):
         assert th.equal(p, q), name
+
+
+def test_a_student_without_its_teacher_is_refused_before_anything_is_written(
+    tmp_path: Path,
+) -> None:
+    from prosthesis_grasp.policies.loading import PolicyNotFoundError
+
+    missing = tmp_path / "no_teacher"
+    with pytest.raises(
+        PolicyNotFoundError,
+        match=re.escape(
+            f"warm_start_teacher {str(missing)!r} does not exist (relative paths are from "
+        ),
+    ) as raised:
+        train(_student(missing), 64, seed=0, out=tmp_path / "student")
+    assert "--set warm_start_teacher=PATH" in str(raised.value)
+    assert not (tmp_path / "student").exists()

@@ -264,6 +264,33 @@ def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> No
         venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
 
 
+def _check_sources(config: TrainConfig) -> None:
+    """Refuse a run whose teacher or starting checkpoint is not there, before anything is
+    written or an env is built.
+
+    Raises:
+        PolicyNotFoundError: ``warm_start_teacher`` or ``init_from`` names no file or folder.
+    """
+    sources = {
+        "warm_start_teacher": (
+            config.warm_start_teacher,
+            "train the teacher first (`prosthesis-grasp train --config teacher_bc --timesteps "
+            "300000 --out runs/teacher_bc`)",
+        ),
+        "init_from": (
+            config.init_from,
+            "train the stage before first (`prosthesis-grasp train --config student "
+            "--timesteps T --out runs/student`)",
+        ),
+    }
+    for name, (path, hint) in sources.items():
+        if path is not None and not Path(path).exists():
+            raise PolicyNotFoundError(
+                f"{name} {path!r} does not exist (relative paths are from {str(Path.cwd())!r}); "
+                f"{hint}, or give another with --set {name}=PATH"
+            )
+
+
 def _initialise(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
     """Start from ``config.init_from``'s policy and statistics
     (:func:`~prosthesis_grasp.training.finetune.initialise_from`); write ``init_from.json`` and
@@ -432,6 +459,7 @@ def _train_run(
     # The code's commit as the run starts (the checkout may move on while it trains).
     git = git_info()
     if resume is None:
+        _check_sources(config)
         fresh = _FreshRunDir.create(run_dir)
     started = False
     try:

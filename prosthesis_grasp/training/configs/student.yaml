@@ -3,8 +3,8 @@
 # policy's observation and network) with motor position targets (action: position, the
 # teacher's actions).
 # The teacher-student pipeline's second stage; the first trains the teacher:
-#   prosthesis-grasp train --config teacher_bc --timesteps 300000 --out runs/teacher
-#   prosthesis-grasp train --config student --timesteps T --seed S
+#   prosthesis-grasp train --config teacher_bc --timesteps 300000 --out runs/teacher_bc
+#   prosthesis-grasp train --config student --timesteps T --seed S --out runs/student
 # (another teacher: --set warm_start_teacher=DIR).
 prosthesis_grasp/MiaGrasp-v3:
   env_kwargs:
@@ -54,7 +54,7 @@ prosthesis_grasp/MiaGrasp-v3:
   # 12,000 steps each driven by the student and labelled by the teacher (the point-cloud
   # config's sizes), each fit by the imitation's own Adam at 1e-3 (teacher_bc.yaml: PPO's
   # optimizer at 3e-5 left its imitation far from its labels).
-  warm_start_teacher: runs/teacher
+  warm_start_teacher: runs/teacher_bc
   warm_start_steps: 24000
   warm_start_epochs: 10
   warm_start_dagger_rounds: 2

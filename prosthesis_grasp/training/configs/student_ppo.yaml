@@ -1,6 +1,6 @@
 # PPO fine-tuning of the distilled point-cloud student (student.yaml's checkpoint 0), a stage of
 # its own: the teacher-student pipeline's third.
-#   prosthesis-grasp train --config student_ppo --timesteps T --seed S
+#   prosthesis-grasp train --config student_ppo --timesteps T --seed S --out runs/student_ppo
 # (another start: --set init_from=RUN_OR_CHECKPOINT). What keeps PPO from undoing the
 # imitation (training/finetune.py): the actor and the critic with extractors of their own (the
 # student's one extractor copied to both), the critic trained alone for the first updates, the

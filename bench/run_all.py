@@ -135,6 +135,13 @@ BENCHES: tuple[Bench, ...] = (
         (r"^\| (camera|privileged) ", r"^teacher / rendering", r"^training / "),
     ),
     Bench(
+        "warmstart",
+        "warmstart.py",
+        ("--steps", "5", "--rounds", "3"),
+        "the warm start's imitation fit step on one torch thread against every core",
+        (r"^\| \d+ \|", r"^fit speed-up"),
+    ),
+    Bench(
         "scaling",
         "scaling.py",
         ("--steps", "300", "--rounds", "3", "--k", "4"),

@@ -191,3 +191,19 @@ def test_a_student_without_its_teacher_is_refused_before_anything_is_written(
         train(_student(missing), 64, seed=0, out=tmp_path / "student")
     assert "--set warm_start_teacher=PATH" in str(raised.value)
     assert not (tmp_path / "student").exists()
+
+
+def test_the_fits_threads_are_set_for_the_fit_and_restored() -> None:
+    from prosthesis_grasp.training.warmstart import _torch_threads
+
+    before = th.get_num_threads()
+    with _torch_threads(before + 1):
+        assert th.get_num_threads() == before + 1
+    assert th.get_num_threads() == before
+    with pytest.raises(RuntimeError, match="inside"), _torch_threads(before + 1):
+        raise RuntimeError("inside")
+    assert th.get_num_threads() == before
+    with pytest.raises(
+        ConfigError, match=re.escape("warm_start_threads must be a positive integer; got 0")
+    ):
+        load_config("student", overrides={"warm_start_threads": 0})

@@ -256,6 +256,9 @@ class TrainConfig:
             actor's parameters to the action labels alone (the value head is fitted after it);
             ``None``: PPO's optimizer at ``learning_rate`` on the actions and the values jointly
             (the shipped policy's run).
+        warm_start_threads: torch intra-op threads of the warm start's fits, which run while
+            the envs wait for their next actions (their cores are free); ``None``:
+            ``torch_threads``.
         init_from: a checkpoint ``.zip`` or run directory (relative to the working directory)
             whose policy weights and ``VecNormalize`` statistics the run starts from: the next
             stage of a pipeline, in a run directory of its own (a shared extractor's weights go
@@ -331,6 +334,7 @@ class TrainConfig:
     warm_start_dagger_rounds: int = 0
     warm_start_dagger_steps: int = 0
     warm_start_lr: float | None = None
+    warm_start_threads: int | None = None
     init_from: str | None = None
     critic_warmup_steps: int = 0
     freeze_normalization: bool = False
@@ -409,6 +413,8 @@ class TrainConfig:
                 f"({self.warm_start_teacher!r}); set the other to null"
             )
         _positive_int("critic_warmup_steps", self.critic_warmup_steps, allow_zero=True)
+        if self.warm_start_threads is not None:
+            _positive_int("warm_start_threads", self.warm_start_threads)
         if self.init_from is not None and (
             self.warm_start_baseline is not None or self.warm_start_teacher is not None
         ):

@@ -255,6 +255,7 @@ def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> No
         dagger_rounds=config.warm_start_dagger_rounds,
         dagger_steps=config.warm_start_dagger_steps,
         lr=config.warm_start_lr,
+        fit_threads=config.warm_start_threads,
     )
     source = {"baseline": config.warm_start_baseline, "teacher": config.warm_start_teacher}
     _write_json(run_dir / "warm_start.json", {**source, **figures})

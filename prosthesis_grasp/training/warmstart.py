@@ -22,6 +22,7 @@ labels on the policy's states are what they would do there.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import math
 from collections.abc import Iterator
@@ -146,6 +147,22 @@ def _minibatches(
                 bar.update(1)
 
 
+@contextlib.contextmanager
+def _torch_threads(threads: int | None) -> Iterator[None]:
+    """Run the block with ``threads`` torch intra-op threads (``None``: as they are), then
+    restore them. The fits run while every env waits for its next action, so the cores the
+    envs' processes hold during the rollouts are free for them."""
+    if threads is None:
+        yield
+        return
+    before = th.get_num_threads()
+    th.set_num_threads(threads)
+    try:
+        yield
+    finally:
+        th.set_num_threads(before)
+
+
 def _actor_parameters(policy: Any) -> list[th.nn.Parameter]:
     """The parameters that shape the policy's mean action: every one but the critic's (its
     value head, a critic-only MLP branch or extractor) and the action's log std."""
@@ -252,13 +269,15 @@ def warm_start(
     dagger_rounds: int = 0,
     dagger_steps: int = 0,
     lr: float | None = None,
+    fit_threads: int | None = None,
 ) -> dict[str, Any]:
     """Collect ``steps`` demonstration steps from ``labeller`` (a scripted baseline or a
     privileged teacher, :mod:`~prosthesis_grasp.training.labellers`), fit ``model.policy`` to
     them, then run ``dagger_rounds`` DAgger rounds of ``dagger_steps`` steps each.
 
     ``lr`` is the imitation's own Adam step size (``None``: PPO's optimizer, jointly with the
-    values; see :func:`_fit_policy`).
+    values; see :func:`_fit_policy`). ``fit_threads``: torch threads of the fits (``None``: the
+    process's setting), restored after each.
 
     Returns:
         Figures for the run directory: labelled steps and episodes, the labeller's own
@@ -285,7 +304,10 @@ def warm_start(
         demos["successes"],
     )
     rng = np.random.default_rng(int(model.seed or 0))
-    action_loss, value_loss = _fit_policy(model, _fit_set(venv, demos), epochs, batch_size, rng, lr)
+    with _torch_threads(fit_threads):
+        action_loss, value_loss = _fit_policy(
+            model, _fit_set(venv, demos), epochs, batch_size, rng, lr
+        )
     logger.info("warm start: imitation fit, action MSE %.4f", action_loss)
     rounds = []
     for k in range(dagger_rounds):
@@ -312,9 +334,10 @@ def warm_start(
             visited["successes"],
         )
         demos = _aggregate(demos, visited)
-        action_loss, value_loss = _fit_policy(
-            model, _fit_set(venv, demos), epochs, batch_size, rng, lr
-        )
+        with _torch_threads(fit_threads):
+            action_loss, value_loss = _fit_policy(
+                model, _fit_set(venv, demos), epochs, batch_size, rng, lr
+            )
         logger.info(
             "warm start: refit on %d labels, action MSE %.4f", len(demos["actions"]), action_loss
         )
@@ -322,9 +345,10 @@ def warm_start(
     # them noise that walks the imitated policy away (measured: with the value fitted jointly
     # only, deterministic success falls from the baseline's level to 17 % within 40k steps).
     final = _fit_set(venv, demos)
-    if value_epochs > 0:
-        value_loss = _fit_value(model, final, value_epochs, batch_size, rng)
-    dataset_mse = dataset_action_mse(model, final)
+    with _torch_threads(fit_threads):
+        if value_epochs > 0:
+            value_loss = _fit_value(model, final, value_epochs, batch_size, rng)
+        dataset_mse = dataset_action_mse(model, final)
     logger.info(
         "warm start: action MSE over all %d labels %.4f", len(final["actions"]), dataset_mse
     )

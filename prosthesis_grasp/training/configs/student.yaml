@@ -60,3 +60,8 @@ prosthesis_grasp/MiaGrasp-v3:
   warm_start_dagger_rounds: 2
   warm_start_dagger_steps: 12000
   warm_start_lr: 1.0e-3
+  # The fits run while the envs wait for their next actions: both cores are free for them.
+  # Measured (bench/warmstart.py, this config's network and minibatch, a quiet 2-core machine):
+  # 0.149 s a fit step on 2 threads against 0.260 s on 1, 1.75x; on one thread the fits took
+  # about 27 of the distillation's 34 minutes.
+  warm_start_threads: 2

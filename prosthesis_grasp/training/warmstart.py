@@ -1,23 +1,25 @@
-"""Behaviour-cloning warm start: the policy imitates a scripted baseline before PPO.
+"""Behaviour-cloning warm start: the policy imitates a labeller before PPO.
 
 PPO from a random policy spends most of a small CPU budget discovering when to close; the
-scripted baselines already close at the right moment. The warm start drives the training envs
-with a baseline (through the same ``VecNormalize`` wrapper, whose statistics PPO then keeps),
-fits the policy's mean action to the baseline's actions (mean squared error) and the value head
-to the demonstrations' discounted returns, then hands the policy to PPO, which improves on it.
-Each fit normalises every kept state with the statistics of its time (those the policy then
-meets), not with those of the moment it was recorded: fitted closely enough, a policy learns
-the early, still-moving normalisation's inputs and fails on the same states normalised later.
-Deterministic for a seed.
+scripted baselines already close at the right moment, and a trained privileged teacher acts on
+state the camera policy cannot see. The warm start drives the training envs with a labeller
+(:mod:`~prosthesis_grasp.training.labellers`: a baseline, or a teacher on each env's true state)
+through the same ``VecNormalize`` wrapper, whose statistics PPO then keeps, fits the policy's
+mean action to the labeller's actions (mean squared error) and the value head to the
+demonstrations' discounted returns, then hands the policy to PPO. With a teacher as labeller
+this is the teacher-student scheme's distillation. Each fit normalises every kept state with
+the statistics of its time (those the policy then meets), not with those of the moment it was
+recorded: fitted closely enough, a policy learns the early, still-moving normalisation's inputs
+and fails on the same states normalised later. Deterministic for a seed.
 
-Behaviour cloning alone learns the baseline's actions on the baseline's own states; the
+Behaviour cloning alone learns the labeller's actions on the labeller's own states; the
 imitation's small errors (a finger drifting closed on the approach, a late start of the
 closing) lead it into states the demonstrations never held. DAgger (Ross, Gordon and Bagnell,
 AISTATS 2011) fixes that: after the first fit, the policy drives the envs for
-``dagger_rounds`` rounds of ``dagger_steps`` steps while the baseline labels every state it
+``dagger_rounds`` rounds of ``dagger_steps`` steps while the labeller labels every state it
 visits with its own action, and the policy is refitted on all the labels gathered so far.
-The baselines read only the observation (and the time since their closing began), so their
-labels on the policy's states are what they would do there.
+The baselines read only the observation (and the time since their closing began), the teacher
+only the state, so their labels on the policy's states are what they would do there.
 """
 
 from __future__ import annotations

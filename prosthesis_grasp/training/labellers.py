@@ -16,6 +16,7 @@ policy's. A labeller gives one action per env for the envs' current states:
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Protocol
@@ -126,6 +127,7 @@ class TeacherLabeller:
     """
 
     def __init__(self, teacher: str | Path, venv: Any, env_kwargs: Mapping[str, Any]) -> None:
+        from prosthesis_grasp.envs import MiaGraspEnv
         from prosthesis_grasp.policies.loading import load_policy
 
         self.policy = load_policy(teacher)
@@ -138,11 +140,10 @@ class TeacherLabeller:
                 "a teacher labels from the privileged state: train it with observation="
                 "'privileged' (`prosthesis-grasp train --config teacher_bc`)"
             )
-        for key, default in (
-            ("action", "velocity"),
-            ("control_hz", 20.0),
-            ("wrist_correction", False),
-        ):
+        # Unset keys take the env's own defaults.
+        defaults = inspect.signature(MiaGraspEnv.__init__).parameters
+        for key in ("action", "control_hz", "wrist_correction"):
+            default = defaults[key].default
             theirs, ours = taught.get(key, default), env_kwargs.get(key, default)
             if theirs != ours:
                 raise ConfigError(

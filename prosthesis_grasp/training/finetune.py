@@ -180,8 +180,3 @@ class CriticWarmup(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
-
-    @property
-    def holding(self) -> bool:
-        """Whether the actor is held now."""
-        return bool(self._held)

@@ -229,6 +229,14 @@ def write_contract(run_dir: Path, config: TrainConfig) -> Path | None:
     return contract.save(run_dir / CONTRACT_FILE)
 
 
+def _save_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
+    """Save the policy PPO starts from (and its statistics) as checkpoint 0."""
+    (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
+    model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
+    if config.normalize:
+        venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
+
+
 def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> None:
     """Imitate the config's labeller, a scripted baseline or a privileged teacher (see
     :mod:`~prosthesis_grasp.training.warmstart`); write ``warm_start.json`` and the imitation
@@ -259,10 +267,7 @@ def _warm_start(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> No
     )
     source = {"baseline": config.warm_start_baseline, "teacher": config.warm_start_teacher}
     _write_json(run_dir / "warm_start.json", {**source, **figures})
-    (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
-    model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
-    if config.normalize:
-        venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
+    _save_start(model, venv, config, run_dir)
 
 
 def _check_sources(config: TrainConfig) -> None:
@@ -300,10 +305,7 @@ def _initialise(model: Any, venv: Any, config: TrainConfig, run_dir: Path) -> No
 
     assert config.init_from is not None
     _write_json(run_dir / "init_from.json", initialise_from(model, venv, config.init_from))
-    (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
-    model.save(run_dir / "checkpoints" / "rl_model_0_steps.zip")
-    if config.normalize:
-        venv.save(str(run_dir / "checkpoints" / "rl_model_vecnormalize_0_steps.pkl"))
+    _save_start(model, venv, config, run_dir)
 
 
 def train(

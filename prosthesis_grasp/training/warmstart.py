@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 from tqdm import tqdm
 
 from prosthesis_grasp.errors import ConfigError
-from prosthesis_grasp.training.finetune import CRITIC_PREFIXES
+from prosthesis_grasp.training.finetune import CRITIC_PREFIXES, actor_parameters
 from prosthesis_grasp.training.labellers import Labeller
 
 __all__ = ["dataset_action_mse", "warm_start"]
@@ -166,13 +166,10 @@ def _torch_threads(threads: int | None) -> Iterator[None]:
 
 
 def _actor_parameters(policy: Any) -> list[th.nn.Parameter]:
-    """The parameters that shape the policy's mean action: every one but the critic's (its
-    value head, a critic-only MLP branch or extractor) and the action's log std."""
-    return [
-        p
-        for name, p in policy.named_parameters()
-        if not name.startswith(CRITIC_PREFIXES) and name != "log_std"
-    ]
+    """The parameters that shape the policy's mean action: the actor's
+    (:func:`~prosthesis_grasp.training.finetune.actor_parameters`) but the action's log std."""
+    log_std = getattr(policy, "log_std", None)
+    return [p for p in actor_parameters(policy) if p is not log_std]
 
 
 def _fit_policy(
